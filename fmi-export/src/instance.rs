@@ -94,33 +94,82 @@ fn apply_start<M: Model>(model: &mut M, v: &Variable) -> CallResult<()> {
     result.map_err(|e| Failure::refused(format!("start value of {}: {e}", v.name)))
 }
 
-/// Value reference -> index into `M::VARIABLES`, per base type, built once per instance so a
-/// get/set costs an array look-up, not a search.
+/// What a get or set of one value reference needs, worked out once from its declaration, so
+/// the check per value is a load, a bit test and two comparisons.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    /// Index into `M::VARIABLES`.
+    variable: u16,
+    /// One bit per [`SetPhase`] in which fmi2Set* may change the variable.
+    settable: u8,
+    /// A Real value is accepted when `lower <= value <= upper` (so NaN never is): the declared
+    /// bounds, and for inputs the finite range, since an input must be finite.
+    lower: f64,
+    upper: f64,
+}
+
+impl Slot {
+    fn new(index: u16, v: &Variable) -> Self {
+        let settable = [
+            SetPhase::Instantiated,
+            SetPhase::Initialization,
+            SetPhase::Stepping,
+        ]
+        .into_iter()
+        .filter(|phase| v.settable_in(*phase))
+        .fold(0, |bits, phase| bits | phase_bit(phase));
+        let unbounded = if v.causality == Causality::Input {
+            f64::MAX
+        } else {
+            f64::INFINITY
+        };
+        let (min, max) = match v.kind {
+            Kind::Real { min, max, .. } => (min, max),
+            _ => (None, None),
+        };
+        Slot {
+            variable: index,
+            settable,
+            lower: min.unwrap_or(-unbounded).max(-unbounded),
+            upper: max.unwrap_or(unbounded).min(unbounded),
+        }
+    }
+
+    fn accepts_real(&self, value: f64) -> bool {
+        self.lower <= value && value <= self.upper
+    }
+}
+
+fn phase_bit(phase: SetPhase) -> u8 {
+    1 << phase as u8
+}
+
+/// Value reference -> [`Slot`], per base type, built once per instance so a get/set costs an
+/// array look-up, not a search.
 #[derive(Debug, Clone, Default)]
 struct Index {
-    by_type: [Vec<Option<u16>>; 4],
+    by_type: [Vec<Option<Slot>>; 4],
 }
 
 impl Index {
     fn new(variables: &[Variable]) -> Self {
         let mut index = Index::default();
         for (i, v) in variables.iter().enumerate() {
+            let Ok(i) = u16::try_from(i) else {
+                break;
+            };
             let table = &mut index.by_type[v.kind.base_type() as usize];
             let vr = v.vr as usize;
             if table.len() <= vr {
                 table.resize(vr + 1, None);
             }
-            table[vr] = u16::try_from(i).ok();
+            table[vr] = Some(Slot::new(i, v));
         }
         index
     }
 
-    fn find<'v>(&self, variables: &'v [Variable], base: BaseType, vr: u32) -> Option<&'v Variable> {
-        let slot = self.by_type[base as usize]
-            .get(vr as usize)
-            .copied()
-            .flatten()?;
-        variables.get(usize::from(slot))
+    fn find(&self, base: BaseType, vr: u32) -> Option<&Slot> {
+        self.by_type[base as usize].get(vr as usize)?.as_ref()
     }
 }
 
@@ -277,34 +326,47 @@ impl<M: Model> Instance<M> {
 
     /// The declaration of `vr`, or a refusal naming the reference and the type.
     pub fn declaration(&self, base: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        self.index
-            .find(M::VARIABLES, base, vr)
-            .ok_or_else(|| Failure::refused(format!("unknown {base:?} value reference {vr}")))
+        let slot = self.slot(base, vr)?;
+        M::VARIABLES
+            .get(usize::from(slot.variable))
+            .ok_or_else(|| unknown(base, vr))
+    }
+
+    fn slot(&self, base: BaseType, vr: u32) -> CallResult<&Slot> {
+        self.index.find(base, vr).ok_or_else(|| unknown(base, vr))
     }
 
     /// Refuses a set of `vr` that the state machine or the variable's causality does not allow.
-    fn check_settable(&self, base: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        let variable = self.declaration(base, vr)?;
+    fn check_settable(&self, base: BaseType, vr: u32) -> CallResult<&Slot> {
+        let slot = self.slot(base, vr)?;
         let phase = match self.core.state {
             State::Instantiated => SetPhase::Instantiated,
             State::InitializationMode => SetPhase::Initialization,
             _ => SetPhase::Stepping,
         };
-        if !variable.settable_in(phase) {
-            return Err(Failure::refused(format!(
+        if slot.settable & phase_bit(phase) == 0 {
+            return Err(self.not_settable(base, vr));
+        }
+        Ok(slot)
+    }
+
+    #[cold]
+    fn not_settable(&self, base: BaseType, vr: u32) -> Failure {
+        match self.declaration(base, vr) {
+            Ok(variable) => Failure::refused(format!(
                 "variable {} ({:?}, {:?}) cannot be set in state {}",
                 variable.name,
                 variable.causality,
                 variable.variability,
                 self.core.state.name()
-            )));
+            )),
+            Err(failure) => failure,
         }
-        Ok(variable)
     }
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            self.declaration(BaseType::Real, *vr)?;
+            self.slot(BaseType::Real, *vr)?;
             *slot = self.core.model.get_real(*vr).map_err(refused)?;
         }
         Ok(())
@@ -313,8 +375,10 @@ impl<M: Model> Instance<M> {
     /// Sets Real values after checking all of them, so a refused call changes nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult<()> {
         for (vr, value) in vrs.iter().zip(values) {
-            let variable = self.check_settable(BaseType::Real, *vr)?;
-            check_real_value(variable, *value)?;
+            let slot = self.check_settable(BaseType::Real, *vr)?;
+            if !slot.accepts_real(*value) {
+                check_real_value(self.declaration(BaseType::Real, *vr)?, *value)?;
+            }
         }
         for (vr, value) in vrs.iter().zip(values) {
             self.core.model.set_real(*vr, *value).map_err(refused)?;
@@ -324,7 +388,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult<()> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            self.declaration(BaseType::Integer, *vr)?;
+            self.slot(BaseType::Integer, *vr)?;
             *slot = self.core.model.get_integer(*vr).map_err(refused)?;
         }
         Ok(())
@@ -332,8 +396,8 @@ impl<M: Model> Instance<M> {
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult<()> {
         for (vr, value) in vrs.iter().zip(values) {
-            let variable = self.check_settable(BaseType::Integer, *vr)?;
-            check_integer_value(variable, *value)?;
+            self.check_settable(BaseType::Integer, *vr)?;
+            check_integer_value(self.declaration(BaseType::Integer, *vr)?, *value)?;
         }
         for (vr, value) in vrs.iter().zip(values) {
             self.core.model.set_integer(*vr, *value).map_err(refused)?;
@@ -343,7 +407,7 @@ impl<M: Model> Instance<M> {
 
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult<()> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            self.declaration(BaseType::Boolean, *vr)?;
+            self.slot(BaseType::Boolean, *vr)?;
             *slot = self.core.model.get_boolean(*vr).map_err(refused)?;
         }
         Ok(())
@@ -485,6 +549,11 @@ impl<M: Model> Instance<M> {
         }
         Ok(())
     }
+}
+
+#[cold]
+fn unknown(base: BaseType, vr: u32) -> Failure {
+    Failure::refused(format!("unknown {base:?} value reference {vr}"))
 }
 
 /// A model's refusal of a value: fmi2Error without a state change.

@@ -163,10 +163,16 @@ impl Log {
         self.emit(status, Category::for_status(status), message);
     }
 
+    /// Every call says its name when `logCalls` is on; inlined, so with it off a call costs a
+    /// bit test.
+    #[inline]
     pub fn call(&self, message: &str) {
-        self.emit(Fmi2Status::Ok, Category::Calls, message);
+        if self.is_enabled(Category::Calls) {
+            self.emit(Fmi2Status::Ok, Category::Calls, message);
+        }
     }
 
+    #[cold]
     fn emit(&self, status: Fmi2Status, category: Category, message: &str) {
         let always = matches!(status, Fmi2Status::Error | Fmi2Status::Fatal);
         if !(always || self.is_enabled(category)) {
