@@ -9,6 +9,7 @@ use fmi_export::{
     Variability, Variable,
 };
 use serde::{Deserialize, Serialize};
+use std::cell::OnceCell;
 
 /// Value references, one namespace per base type.
 pub mod vr {
@@ -290,17 +291,32 @@ pub struct QuarterCar {
     running: Option<Running>,
 }
 
-/// The plant with its outputs at the current instant, kept current after every change so a
-/// get is a field read.
+/// The plant with its outputs at the current instant, evaluated at the first read after a
+/// change and kept until the next one: a master reads many outputs per point and sets the
+/// inputs one call at a time, so evaluating after every change would be wasted.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct Running {
     plant: Plant,
-    outputs: Outputs,
+    /// A cache, not state: a restored FMU state evaluates it again.
+    #[serde(skip)]
+    outputs: OnceCell<Outputs>,
 }
 
 impl Running {
+    fn new(plant: Plant) -> Self {
+        Running {
+            plant,
+            outputs: OnceCell::new(),
+        }
+    }
+
+    fn outputs(&self) -> &Outputs {
+        self.outputs.get_or_init(|| self.plant.outputs())
+    }
+
+    /// After any change of the plant.
     fn refresh(&mut self) {
-        self.outputs = self.plant.outputs();
+        self.outputs.take();
     }
 }
 
@@ -342,9 +358,17 @@ impl QuarterCar {
 
     fn outputs(&self) -> ModelResult<Outputs> {
         match &self.running {
-            Some(running) => Ok(running.outputs),
-            None => Ok(self.at_rest()?.outputs()),
+            Some(running) => Ok(*running.outputs()),
+            None => self.outputs_at_rest(),
         }
+    }
+
+    /// Out of line: a plant is large (its propagator tables), and a caller that inlined this
+    /// would reserve its stack frame, and touch it page by page, on every read.
+    #[cold]
+    #[inline(never)]
+    fn outputs_at_rest(&self) -> ModelResult<Outputs> {
+        Ok(self.at_rest()?.outputs())
     }
 }
 
@@ -379,7 +403,7 @@ impl Model for QuarterCar {
     fn get_real(&self, r: u32) -> ModelResult<f64> {
         // Outputs first, read in place: they are what a master reads at every step.
         if let (Some(output), Some(running)) = (real_output(r), &self.running) {
-            return Ok(running.outputs.get(output));
+            return Ok(running.outputs().get(output));
         }
         let mut params = self.params.clone();
         if let Some(value) = Self::param_mut(&mut params, r) {
@@ -447,8 +471,7 @@ impl Model for QuarterCar {
         log.event(&format!(
             "static equilibrium: zs0 = {zs0} m, zu0 = {zu0} m on zr0 = {zr0} m"
         ));
-        let outputs = plant.outputs();
-        self.running = Some(Running { plant, outputs });
+        self.running = Some(Running::new(plant));
         Ok(())
     }
 
