@@ -36,6 +36,17 @@ pub struct InputError {
 impl Measurements {
     /// Checks that every input is finite, naming the first that is not.
     pub fn check(&self) -> Result<(), InputError> {
+        // The sum is finite only if every term is (a NaN or an infinity survives addition), so
+        // the usual case costs five additions; only a failure looks for the culprit.
+        let sum = self.susp_deflection
+            + self.zs_dot
+            + self.tire_deflection
+            + self.zu_dot
+            + self.zs
+            + self.zs_ddot;
+        if sum.is_finite() {
+            return Ok(());
+        }
         let fields = [
             ("susp_deflection", self.susp_deflection),
             ("zs_dot", self.zs_dot),
