@@ -365,11 +365,10 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+        for vr in vrs {
             self.slot(BaseType::Real, *vr)?;
-            *slot = self.core.model.get_real(*vr).map_err(refused)?;
         }
-        Ok(())
+        self.core.model.get_reals(vrs, out).map_err(refused)
     }
 
     /// Sets Real values after checking all of them, so a refused call changes nothing.
@@ -380,10 +379,7 @@ impl<M: Model> Instance<M> {
                 check_real_value(self.declaration(BaseType::Real, *vr)?, *value)?;
             }
         }
-        for (vr, value) in vrs.iter().zip(values) {
-            self.core.model.set_real(*vr, *value).map_err(refused)?;
-        }
-        Ok(())
+        self.core.model.set_reals(vrs, values).map_err(refused)
     }
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult<()> {

@@ -81,6 +81,26 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     fn get_real(&self, vr: u32) -> ModelResult<f64>;
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
 
+    /// One fmi2GetReal call's references, every one already checked against
+    /// [`Model::VARIABLES`]. The default reads them one by one; a model whose outputs come from
+    /// one evaluation can serve the batch in one pass.
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            *slot = self.get_real(*vr)?;
+        }
+        Ok(())
+    }
+
+    /// One fmi2SetReal call's values, every one already checked (settable now, finite, within
+    /// its bounds). The default sets them one by one; a model that recomputes something per
+    /// change can apply the batch at once.
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        for (vr, value) in vrs.iter().zip(values) {
+            self.set_real(*vr, *value)?;
+        }
+        Ok(())
+    }
+
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         Err(ModelError::invalid(format!("no Integer variable {vr}")))
     }

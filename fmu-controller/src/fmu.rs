@@ -734,6 +734,29 @@ impl Model for SuspensionController {
         self.apply_params(params)
     }
 
+    /// A master's set of the measurements: applied together, checked once.
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        let mut inputs = self.inputs;
+        let all_inputs = vrs.iter().zip(values).all(|(vr, value)| {
+            Self::input_mut(&mut inputs, *vr)
+                .map(|slot| *slot = *value)
+                .is_some()
+        });
+        if !all_inputs {
+            return vrs
+                .iter()
+                .zip(values)
+                .try_for_each(|(vr, value)| self.set_real(*vr, *value));
+        }
+        if let Some(running) = &mut self.running {
+            running
+                .set_measurements(inputs)
+                .map_err(ModelError::invalid)?;
+        }
+        self.inputs = inputs;
+        Ok(())
+    }
+
     fn get_integer(&self, r: u32) -> ModelResult<i32> {
         match r {
             vr::LAW => Ok(self.params.law.fmi_value()),

@@ -420,6 +420,17 @@ impl Model for QuarterCar {
         }
     }
 
+    /// A master's read of a running plant's outputs, all from one evaluation.
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            *slot = match (real_output(*vr), &self.running) {
+                (Some(output), Some(running)) => running.outputs().get(output),
+                _ => self.get_real(*vr)?,
+            };
+        }
+        Ok(())
+    }
+
     fn set_real(&mut self, r: u32, value: f64) -> ModelResult<()> {
         if let Some(slot) = Self::param_mut(&mut self.params, r) {
             *slot = value;
