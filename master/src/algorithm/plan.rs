@@ -115,6 +115,9 @@ impl Plan {
                 fill_set(system, *participant, ports, &slots, stage);
             }
         }
+        // A stage that moves nothing (an input left unconnected, an output nobody needs) would
+        // still cost a call per point.
+        stages.retain(|stage| !stage.is_empty());
         let layout = layout(system, &slots);
         Self { stages, layout }
     }
@@ -214,6 +217,21 @@ fn layout(system: &System, slots: &HashMap<PortId, (PortType, usize)>) -> Layout
 }
 
 impl Stage {
+    fn is_empty(&self) -> bool {
+        match &self.batches {
+            Batches::Get {
+                real,
+                integer,
+                boolean,
+            } => real.refs.is_empty() && integer.refs.is_empty() && boolean.refs.is_empty(),
+            Batches::Set {
+                real,
+                integer,
+                boolean,
+            } => real.refs.is_empty() && integer.refs.is_empty() && boolean.refs.is_empty(),
+        }
+    }
+
     /// Performs the exchange with `participant`, naming the failing call in the error.
     pub fn execute(
         &mut self,

@@ -93,6 +93,7 @@ impl KnownReferences {
 
     /// Whether the FMU declares `vr` for the base type `kind` (0 Real, 1 Integer, 2 Boolean,
     /// 3 String).
+    #[inline]
     fn contains(&self, kind: usize, vr: u32) -> bool {
         if vr < DENSE_LIMIT {
             return self.dense[kind]
@@ -307,6 +308,7 @@ impl FmuInstance {
 
     /// Checks that `call` may go to the FMU in its current health (after fmi2Error only if
     /// `after_error`), and marks the log so an error reports what the FMU said during the call.
+    #[inline]
     fn guard(&mut self, call: &'static str, after_error: bool) -> Result<(), ParticipantError> {
         match self.health {
             Health::Fine => {}
@@ -317,7 +319,9 @@ impl FmuInstance {
         Ok(())
     }
 
-    /// Checks that a get/set may go to the FMU.
+    /// Checks that a get/set may go to the FMU. Inlined: it runs on every exchange, and
+    /// everything but the checks themselves (the error messages) is out of line.
+    #[inline]
     fn ready(
         &mut self,
         call: &'static str,
@@ -327,33 +331,55 @@ impl FmuInstance {
     ) -> Result<(), ParticipantError> {
         self.guard(call, false)?;
         if refs.len() != values {
-            return Err(self.other(format!(
-                "{call}: {} value references but {values} values",
-                refs.len()
-            )));
+            return Err(self.length_mismatch(call, refs.len(), values));
         }
-        let index = match kind {
-            ValueKind::Real => 0,
-            ValueKind::Integer => 1,
-            ValueKind::Boolean => 2,
-            ValueKind::String => 3,
-        };
-        let Some(&reference) = refs.iter().find(|r| !self.known.contains(index, **r)) else {
-            return Ok(());
-        };
+        let index = kind as usize;
+        match refs.iter().find(|r| !self.known.contains(index, **r)) {
+            None => Ok(()),
+            Some(&reference) => Err(self.unknown_reference(call, kind, reference)),
+        }
+    }
+
+    #[cold]
+    fn length_mismatch(&self, call: &'static str, refs: usize, values: usize) -> ParticipantError {
+        self.other(format!(
+            "{call}: {refs} value references but {values} values"
+        ))
+    }
+
+    #[cold]
+    fn unknown_reference(
+        &self,
+        call: &'static str,
+        kind: ValueKind,
+        reference: u32,
+    ) -> ParticipantError {
         let participant = self.log.instance().to_owned();
-        Err(match kind.port_type() {
+        match kind.port_type() {
             Some(kind) => ParticipantError::UnknownReference {
                 participant,
                 kind,
                 reference,
             },
             None => self.other(format!("{call}: unknown String reference {reference}")),
-        })
+        }
     }
 
     /// Turns a status into a result, logging warnings.
+    #[inline]
     fn check(&mut self, status: fmi2Status, call: &'static str) -> Result<(), ParticipantError> {
+        if status == fmi2Status::OK {
+            return Ok(());
+        }
+        self.check_not_ok(status, call)
+    }
+
+    #[cold]
+    fn check_not_ok(
+        &mut self,
+        status: fmi2Status,
+        call: &'static str,
+    ) -> Result<(), ParticipantError> {
         match status {
             fmi2Status::OK => Ok(()),
             fmi2Status::WARNING => {
@@ -367,6 +393,7 @@ impl FmuInstance {
         }
     }
 
+    #[cold]
     fn failure(&mut self, status: fmi2Status, call: &'static str) -> ParticipantError {
         match status {
             fmi2Status::FATAL => self.health = Health::Dead,
@@ -382,6 +409,7 @@ impl FmuInstance {
         }
     }
 
+    #[cold]
     fn unusable(&self, call: &'static str) -> ParticipantError {
         match self.health {
             Health::Dead => self.dead(call),
@@ -417,12 +445,13 @@ impl FmuInstance {
 }
 
 /// The four FMI base types as far as value references go (enumerations are Integers).
+/// The discriminant is the index of the type's list in [`KnownReferences`].
 #[derive(Debug, Clone, Copy)]
 enum ValueKind {
-    Real,
-    Integer,
-    Boolean,
-    String,
+    Real = 0,
+    Integer = 1,
+    Boolean = 2,
+    String = 3,
 }
 
 impl ValueKind {
