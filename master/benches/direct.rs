@@ -3,9 +3,7 @@
 //! the master's Gauss-Seidel order, without FFI or master: the limit a master can approach, and
 //! the denominator of `cargo xtask bench`'s master-overhead ratio. Prints `key value` lines.
 //!
-//! Both model crates export the fmi2* C entry points, so this binary holds two copies of them;
-//! `cargo xtask bench` builds it with the linker told to keep one (none is called here), and
-//! the target needs the `direct-bench` feature so a plain `cargo bench` skips it.
+//! The target needs the `direct-bench` feature, so a plain `cargo bench` skips it.
 
 // A benchmark is no FMI entry point: a failure here may unwrap.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]

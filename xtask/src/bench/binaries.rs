@@ -54,10 +54,10 @@ pub fn build(fmu_dir: &Path) -> Result<Binaries> {
         "-p",
         "fmu-controller",
     ])?;
-    // Both model crates export the fmi2* symbols; the direct loop links both, so the linker
-    // is told to keep one copy (the loop calls none of them).
+    // The model crates are plain libraries (the fmi2* symbols live in their `binary` crates),
+    // so the direct loop links both without conflict.
     let direct = cargo(&[
-        "rustc",
+        "build",
         "--release",
         "-p",
         "master",
@@ -65,9 +65,6 @@ pub fn build(fmu_dir: &Path) -> Result<Binaries> {
         "direct",
         "--features",
         "direct-bench",
-        "--",
-        "-C",
-        "link-arg=-Wl,--allow-multiple-definition",
     ])?;
     Ok(Binaries {
         plant_fmu: fmu("QuarterCar")?,
