@@ -1,7 +1,7 @@
 //! The master's hot paths besides the models: one communication point of the plant through the
 //! C ABI (set the two inputs, read every Real output, fmi2DoStep), the same through the
-//! `Participant` trait object the algorithms use, and one CSV row of the skyhook experiment's
-//! seven columns.
+//! `Participant` trait object the algorithms use, one CSV row of the skyhook experiment's seven
+//! columns and one of `qcar simulate`'s 17 numbers.
 //!
 //! Needs the packaged plant: `cargo xtask fmu` first.
 
@@ -16,6 +16,7 @@ use master::algorithm::{Column, Layout, Observer, RunInfo, Values};
 use master::importer::{Fmu, InstanceOptions};
 use master::participant::{Direction, Participant, PortType};
 use master::results::CsvWriter;
+use master::results::csv::{Cell, CsvFile};
 use master::system::PortId;
 
 /// The plant FMU as `cargo xtask fmu` writes it: `$QCAR_BENCH_FMU`, else `fmu/QuarterCar.fmu`
@@ -83,6 +84,19 @@ fn c_abi_point(c: &mut Criterion) {
     );
 }
 
+/// Rows of `reals` full-precision values, computed before timing, different every row.
+fn csv_values(reals: usize) -> Vec<Vec<f64>> {
+    (0..1024)
+        .map(|k| {
+            (0..reals)
+                .map(|i| (k as f64 * 1e-3 * (i + 1) as f64).sin() * 0.1)
+                .collect()
+        })
+        .collect()
+}
+
+/// The skyhook experiment's seven columns through `results::CsvWriter`, as `qcar run` writes
+/// them (bench names start with `csv_row`: `cargo bench -p master --bench exchange -- csv_row`).
 fn csv_row(c: &mut Criterion) {
     let names = [
         "road.zr",
@@ -120,31 +134,59 @@ fn csv_row(c: &mut Criterion) {
         reals: vec![0.0; names.len()],
         ..Values::default()
     };
-    // Rows of the usual size and full precision, computed before timing, different every row.
-    let rows: Vec<Vec<f64>> = (0..1024)
-        .map(|k| {
-            (0..names.len())
-                .map(|i| (k as f64 * 1e-3 * (i + 1) as f64).sin() * 0.1)
-                .collect()
+    let rows = csv_values(names.len());
+    let mut step = 0u64;
+    c.bench_function(
+        "csv_row: time and 7 Real columns, results::CsvWriter",
+        |b| {
+            b.iter(|| {
+                step += 1;
+                values
+                    .reals
+                    .copy_from_slice(&rows[step as usize % rows.len()]);
+                writer
+                    .observed(step, step as f64 * 1e-3, black_box(&values))
+                    .unwrap();
+            })
+        },
+    );
+}
+
+/// The row `qcar simulate QuarterCar.fmu` writes: time, the plant's 14 Real outputs and its 2
+/// Boolean outputs (17 numbers), through the shared formatter `results::csv`.
+fn csv_row_simulate(c: &mut Criterion) {
+    let mut cells: Vec<Cell> = (0..14)
+        .map(|slot| Cell {
+            kind: PortType::Real,
+            slot,
         })
         .collect();
+    cells.extend((0..2).map(|slot| Cell {
+        kind: PortType::Boolean,
+        slot,
+    }));
+    let names: Vec<String> = (0..cells.len()).map(|i| format!("y{i}")).collect();
+    let mut csv = CsvFile::new(std::io::sink());
+    csv.header(names.iter().map(String::as_str).zip(cells.iter().copied()))
+        .unwrap();
+    let rows = csv_values(14);
+    let booleans = [true, true];
     let mut step = 0u64;
-    c.bench_function("CSV row, 7 Real columns and time (ryu, buffered)", |b| {
-        b.iter(|| {
-            step += 1;
-            values
-                .reals
-                .copy_from_slice(&rows[step as usize % rows.len()]);
-            writer
-                .observed(step, step as f64 * 1e-3, black_box(&values))
-                .unwrap();
-        })
-    });
+    c.bench_function(
+        "csv_row: time, 14 Real and 2 Boolean columns, qcar simulate's row",
+        |b| {
+            b.iter(|| {
+                step += 1;
+                let reals = black_box(&rows[step as usize % rows.len()]);
+                csv.row(step as f64 * 1e-3, reals, &[], &booleans).unwrap();
+            })
+        },
+    );
 }
 
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = c_abi_point, csv_row
+    targets = c_abi_point, csv_row, csv_row_simulate
 }
 criterion_main!(benches);

@@ -4,15 +4,16 @@
 //! loop. At each communication point `t_n = start + n*h` (never accumulated) the inputs for
 //! `t_n` are set, the outputs are read and, on output points, written, then the FMU steps to
 //! `t_{n+1}`; so a recorded output is consistent with the inputs recorded at the same time. The
-//! last step is shortened to end exactly at the stop time. The CSV is streamed through a
-//! `BufWriter` and flushed also when the run fails, so it holds every row up to the last good
+//! last step is shortened to end exactly at the stop time. The CSV is streamed in 64 KiB blocks
+//! and flushed also when the run fails, so it holds every row up to the last good
 //! communication point.
 //!
-//! The CSV writer lives here rather than in `results` because `results::CsvWriter` observes a
-//! coupled system (columns `instance.variable`), while fmpy's files name plain variables.
+//! The rows are formatted by `results::csv`, as `qcar run`'s are; only the columns differ:
+//! `results::CsvWriter` observes a coupled system (columns `instance.variable`), while fmpy's
+//! files name plain variables.
 
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -23,6 +24,7 @@ use crate::importer::ports::port_type;
 use crate::importer::{Fmu, FmuInstance, InstanceOptions};
 use crate::input::InputTable;
 use crate::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
+use crate::results::csv::{Cell, CsvFile};
 
 /// Number of output points when neither the arguments nor the FMU give an interval (as fmpy).
 const DEFAULT_POINTS: f64 = 500.0;
@@ -134,7 +136,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     };
     let mut instance = fmu.instantiate(&name, &options)?;
     apply_start_values(&mut instance, md, &args.start_values)?;
-    let mut csv = Csv::create(args.output_file.as_deref(), &outputs.names)?;
+    let mut csv = Csv::create(args.output_file.as_deref(), &outputs)?;
     let result = run_loop(
         &mut instance,
         &settings,
@@ -486,15 +488,15 @@ impl Progress {
     }
 }
 
-/// The result CSV as fmpy writes it: quoted names, time first, shortest round-trip reals.
+/// The result CSV as fmpy writes it (the format of `results::csv`, which `qcar run` writes too),
+/// to a file or standard output.
 struct Csv {
-    out: BufWriter<Box<dyn Write>>,
+    out: CsvFile<Box<dyn Write>>,
     target: String,
-    numbers: ryu::Buffer,
 }
 
 impl Csv {
-    fn create(path: Option<&Path>, names: &[String]) -> anyhow::Result<Self> {
+    fn create(path: Option<&Path>, outputs: &Outputs) -> anyhow::Result<Self> {
         let (writer, target): (Box<dyn Write>, String) = match path {
             Some(path) => {
                 let file = File::create(path)
@@ -504,11 +506,12 @@ impl Csv {
             None => (Box::new(io::stdout()), "standard output".to_owned()),
         };
         let mut csv = Self {
-            out: BufWriter::new(writer),
+            out: CsvFile::new(writer),
             target,
-            numbers: ryu::Buffer::new(),
         };
-        csv.header(names).with_context(|| csv.context())?;
+        let columns = outputs.names.iter().zip(&outputs.columns);
+        let columns = columns.map(|(name, &(kind, slot))| (name.as_str(), Cell { kind, slot }));
+        csv.out.header(columns).with_context(|| csv.context())?;
         Ok(csv)
     }
 
@@ -516,36 +519,11 @@ impl Csv {
         format!("cannot write {}", self.target)
     }
 
-    fn header(&mut self, names: &[String]) -> io::Result<()> {
-        self.out.write_all(b"\"time\"")?;
-        for name in names {
-            write!(self.out, ",\"{}\"", name.replace('"', "\"\""))?;
-        }
-        self.out.write_all(b"\n")
-    }
-
     fn row(&mut self, time: f64, outputs: &Outputs) -> anyhow::Result<()> {
-        self.write_row(time, outputs)
-            .with_context(|| self.context())
-    }
-
-    fn write_row(&mut self, time: f64, outputs: &Outputs) -> io::Result<()> {
-        self.out.write_all(self.numbers.format(time).as_bytes())?;
-        for &(kind, slot) in &outputs.columns {
-            self.out.write_all(b",")?;
-            match kind {
-                PortType::Real => {
-                    let text = self.numbers.format(outputs.reals[slot]);
-                    self.out.write_all(text.as_bytes())?;
-                }
-                PortType::Integer => write!(self.out, "{}", outputs.integers[slot])?,
-                PortType::Boolean => {
-                    self.out
-                        .write_all(if outputs.booleans[slot] { b"1" } else { b"0" })?;
-                }
-            }
-        }
-        self.out.write_all(b"\n")
+        let written = self
+            .out
+            .row(time, &outputs.reals, &outputs.integers, &outputs.booleans);
+        written.with_context(|| self.context())
     }
 
     fn finish(&mut self) -> anyhow::Result<()> {
