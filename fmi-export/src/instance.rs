@@ -219,7 +219,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// Runs `body` if `call` is legal now, then turns its outcome into a status, a log message and
-    /// the next state. This is the one place where failures become statuses.
+    /// the next state. This is the one place where failures become statuses. Inlined into
+    /// each exported function: it runs on every call.
+    #[inline]
     pub fn run(
         &mut self,
         call: Call,
@@ -243,6 +245,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Logs a failure and applies its state change.
+    #[cold]
     pub fn fail(&mut self, call: Call, failure: Failure) -> Fmi2Status {
         let message = format!("{}: {}: {}", self.name, call.name(), failure.message);
         self.log.status(failure.status, &message);

@@ -162,7 +162,10 @@ impl Profile {
         }
     }
 
-    /// Rate of the height in m/s at `time` s (the continuous part; see the module doc).
+    /// Rate of the height in m/s at `time` s (the continuous part; see the module doc). Out of
+    /// line: inlined into a read of the height, the compiler computed a bump's sine on every
+    /// read, whatever the profile.
+    #[inline(never)]
     pub fn rate(&self, time: f64) -> f64 {
         match self {
             Profile::Steps(_) | Profile::Pothole { .. } => 0.0,

@@ -321,7 +321,7 @@ impl FmuInstance {
 
     /// Checks that a get/set may go to the FMU. Inlined: it runs on every exchange, and
     /// everything but the checks themselves (the error messages) is out of line.
-    #[inline]
+    #[inline(always)]
     fn ready(
         &mut self,
         call: &'static str,
