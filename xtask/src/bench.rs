@@ -4,9 +4,10 @@
 //! Every figure is a separate process, and the processes being compared run interleaved (one
 //! of each per round, `repeats` rounds) so that whatever else the machine does falls on both;
 //! the median of the rounds counts. Rates come from CPU time (user + system), not wall time:
-//! on a shared machine wall time measures the neighbours. A `qcar` process also pays for
-//! unpacking the FMUs and loading them; a one-step run of the same command measures that fixed
-//! cost, which is subtracted, so a rate is the stepping alone, as it is for the in-process
+//! on a shared machine wall time measures the neighbours. A `qcar` rate uses the CPU time that
+//! `qcar` reports for the run itself (not the unpacking and loading of the FMUs, whose file
+//! writes vary by milliseconds from process to process), minus that of a one-step run of the
+//! same command (initialisation), so a rate is the stepping alone, as it is for the in-process
 //! figures of the Rust loop and of fmpy.
 
 mod binaries;
@@ -233,9 +234,9 @@ impl Bench {
         jobs.extend(fmpy_loop.iter().cloned());
         jobs.extend(fmpy_container.iter().cloned());
         let samples = interleaved(&jobs, self.repeats, &self.scratch)?;
-        let base_cpu = median(&samples[0], |s| Ok(s.cpu))?;
+        let base_cpu = median(&samples[0], Sample::run_cpu)?;
         let qcar_rate = |i: usize, span: f64| -> Result<f64> {
-            Ok(steps(span) / (median(&samples[i], |s| Ok(s.cpu))? - base_cpu).max(1e-9))
+            Ok(steps(span) / (median(&samples[i], Sample::run_cpu)? - base_cpu).max(1e-9))
         };
         let direct_rate = |i: usize| -> Result<f64> {
             median(&samples[i], |s| {
@@ -339,9 +340,9 @@ impl Bench {
         jobs.extend(fmpy_csv.iter().cloned());
         jobs.extend(fmpy_mem.iter().cloned());
         let samples = interleaved(&jobs, self.repeats, &self.scratch)?;
-        let base = median(&samples[0], |s| Ok(s.cpu))?;
+        let base = median(&samples[0], Sample::run_cpu)?;
         let rate = |i: usize| -> Result<f64> {
-            Ok(steps(span) / (median(&samples[i], |s| Ok(s.cpu))? - base).max(1e-9))
+            Ok(steps(span) / (median(&samples[i], Sample::run_cpu)? - base).max(1e-9))
         };
         let (csv, quiet) = (rate(1)?, rate(2)?);
         let cost = quiet / csv;

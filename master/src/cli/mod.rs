@@ -1,5 +1,6 @@
 //! The `qcar` command line: one file per subcommand, flags as fmpy's.
 
+pub mod clock;
 pub mod design;
 pub mod export_ssp;
 pub mod info;

@@ -52,14 +52,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut writer = CsvWriter::create(&output, experiment.recorded(), experiment.output_interval)?;
     let mut progress = Progress::new();
     let started = Instant::now();
-    let result = algorithm::run(&mut system, &settings, &mut [&mut writer, &mut progress]);
+    let (result, cpu) = super::clock::cpu_time_of(|| {
+        algorithm::run(&mut system, &settings, &mut [&mut writer, &mut progress])
+    });
     let wall = started.elapsed().as_secs_f64();
     match result {
         Ok(summary) => {
             eprintln!(
-                "simulated {} s to t = {} s in {wall:.3} s wall time; results in {}",
+                "simulated {} s to t = {} s in {wall:.3} s wall time{}; results in {}",
                 summary.end_time - settings.start,
                 summary.end_time,
+                super::clock::cpu_suffix(cpu),
                 output.display()
             );
             match &summary.discarded_by {

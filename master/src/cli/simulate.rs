@@ -84,6 +84,8 @@ pub struct Summary {
     /// Whether the FMU discarded a step and the run ended early.
     pub discarded: bool,
     pub wall: Duration,
+    /// CPU time of the run itself (initialisation and stepping; not unpacking), where known.
+    pub cpu: Option<Duration>,
 }
 
 /// Runs `qcar simulate`.
@@ -95,13 +97,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map_or("standard output".to_owned(), |p| p.display().to_string());
     eprintln!(
         "qcar: simulated t = {} s to {} s in {} steps of {} s; {} rows written to {target}; \
-         wall time {:.3} s",
+         wall time {:.3} s{}",
         summary.start,
         summary.end,
         summary.steps,
         summary.step_size,
         summary.rows,
-        summary.wall.as_secs_f64()
+        summary.wall.as_secs_f64(),
+        super::clock::cpu_suffix(summary.cpu)
     );
     if summary.discarded {
         return Err(super::EndedEarly(format!(
@@ -137,19 +140,22 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let mut instance = fmu.instantiate(&name, &options)?;
     apply_start_values(&mut instance, md, &args.start_values)?;
     let mut csv = Csv::create(args.output_file.as_deref(), &outputs)?;
-    let result = run_loop(
-        &mut instance,
-        &settings,
-        &mut outputs,
-        inputs.as_mut(),
-        &mut csv,
-    );
+    let (result, cpu) = super::clock::cpu_time_of(|| {
+        run_loop(
+            &mut instance,
+            &settings,
+            &mut outputs,
+            inputs.as_mut(),
+            &mut csv,
+        )
+    });
     let flushed = csv.finish();
     let terminated = instance.terminate();
     let mut summary = result.with_context(|| format!("simulating {}", args.fmu.display()))?;
     flushed?;
     terminated?;
     summary.wall = started.elapsed();
+    summary.cpu = cpu;
     Ok(summary)
 }
 
@@ -431,6 +437,7 @@ fn run_loop(
         rows: 0,
         discarded: false,
         wall: Duration::ZERO,
+        cpu: None,
     };
     let mut progress = Progress::new(settings);
     for n in 0..=settings.steps {

@@ -42,9 +42,25 @@ pub struct Sample {
     /// The program's `key value` lines (first number after the key).
     pub values: BTreeMap<String, f64>,
     pub stdout: String,
+    pub stderr: String,
 }
 
 impl Sample {
+    /// The CPU time `qcar run` or `qcar simulate` reports for the run itself (`... and 0.012345
+    /// s CPU time` in its summary on standard error), s: without the unpacking and loading,
+    /// whose file writes make the process's own CPU time vary from run to run.
+    pub fn run_cpu(&self) -> Result<f64> {
+        const MARK: &str = " s CPU time";
+        let end = self
+            .stderr
+            .rfind(MARK)
+            .with_context(|| format!("no CPU time in the summary:\n{}", self.stderr))?;
+        let start = self.stderr[..end].rfind(' ').map_or(0, |i| i + 1);
+        let text = &self.stderr[start..end];
+        text.parse()
+            .with_context(|| format!("cannot read the CPU time {text:?} in:\n{}", self.stderr))
+    }
+
     /// A value the program printed.
     pub fn value(&self, key: &str) -> Result<f64> {
         self.values
@@ -99,6 +115,7 @@ pub fn measure(job: &Job, scratch: &std::path::Path) -> Result<Sample> {
         max_rss_kib: rss,
         values: key_values(&stdout),
         stdout,
+        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
     })
 }
 
@@ -159,6 +176,18 @@ mod tests {
         assert_eq!(v.get("wall_s"), Some(&0.5));
         assert!(!v.contains_key("linear_error"));
         assert!(!v.contains_key("note"));
+    }
+
+    #[test]
+    fn the_run_cpu_time_is_read_from_the_summary() {
+        let sample = Sample {
+            stderr: "progress\nsimulated 50 s to t = 50 s in 0.023 s wall time and 0.022923 s \
+                     CPU time; results in x.csv\n"
+                .to_owned(),
+            ..Sample::default()
+        };
+        assert_eq!(sample.run_cpu().unwrap(), 0.022923);
+        assert!(Sample::default().run_cpu().is_err());
     }
 
     #[test]
