@@ -58,7 +58,8 @@ impl Table {
     fn header(&self) -> String {
         format!(
             "{}, {} cores; {}; load average {} at the start, {} at the end; median of {} \
-             interleaved repetitions; CPU time is user + system of the measured process",
+             interleaved repetitions; CPU time is user + system (for qcar: of the run, as \
+             qcar reports it)",
             self.machine.cpu,
             self.machine.cores,
             self.machine.date,
