@@ -4,6 +4,26 @@
 //! co-simulation `algorithm`, feeds them from built-in `road` sources, and streams `results`.
 //! It knows FMI and systems, never the quarter car: the thesis experiments are data files.
 
+/// `eprintln!` that drops the message when standard error cannot take it (`qcar ... 2>&1 |
+/// head` closes the pipe): `eprintln!` would panic there and end a run half-way, and a
+/// diagnostic nobody can read is no reason to lose results.
+#[macro_export]
+macro_rules! eprintln_or_drop {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let _ = ::std::writeln!(::std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// `eprint!`, likewise.
+#[macro_export]
+macro_rules! eprint_or_drop {
+    ($($arg:tt)*) => {{
+        use ::std::io::Write as _;
+        let _ = ::std::write!(::std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod algorithm;
 pub mod cli;
 pub mod crosscheck;

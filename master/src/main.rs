@@ -46,11 +46,11 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(error) if error.downcast_ref::<cli::EndedEarly>().is_some() => {
-            eprintln!("qcar: {error}");
+            master::eprintln_or_drop!("qcar: {error}");
             std::process::ExitCode::from(2)
         }
         Err(error) => {
-            eprintln!("error: {}", chain(&error));
+            master::eprintln_or_drop!("error: {}", chain(&error));
             std::process::ExitCode::FAILURE
         }
     }

@@ -57,3 +57,33 @@ fn a_missing_fmu_is_reported_with_the_experiment_line() {
     assert!(stderr.contains("cannot load FMU `plant`"), "{stderr}");
     assert!(stderr.contains("missing.fmu"), "{stderr}");
 }
+
+#[test]
+fn a_closed_standard_error_ends_no_run() {
+    // `qcar run ... 2>&1 | head -1`: once the reader has gone, every message qcar writes to
+    // standard error fails. The run must still finish and write all its results.
+    let dir = tempfile::tempdir().unwrap();
+    let experiment = dir.path().join("road.toml");
+    std::fs::write(
+        &experiment,
+        "stop_time = 20.0\nstep = 0.001\n[roads.road]\nkind = \"steps\"\n\
+         steps = [{ time = 1.0, height = 0.1 }]\n\
+         [output]\ninterval = 0.001\nvariables = [\"road.zr\"]\n",
+    )
+    .unwrap();
+    let csv = dir.path().join("out.csv");
+    let mut child = qcar()
+        .arg("run")
+        .arg(&experiment)
+        .arg("--output-file")
+        .arg(&csv)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 20_001);
+    assert_eq!(text.lines().last(), Some("20.0,0.1"));
+}

@@ -29,7 +29,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let system = ssp::export(&experiment, &args.output)
         .with_context(|| format!("exporting {}", args.experiment.display()))?;
     let inputs: Vec<&str> = system.inputs.iter().map(|i| i.name.as_str()).collect();
-    eprintln!(
+    crate::eprintln_or_drop!(
         "wrote {}: {} component(s), {} connection(s){}",
         args.output.display(),
         system.components.len(),

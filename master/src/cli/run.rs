@@ -58,7 +58,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let wall = started.elapsed().as_secs_f64();
     match result {
         Ok(summary) => {
-            eprintln!(
+            crate::eprintln_or_drop!(
                 "simulated {} s to t = {} s in {wall:.3} s wall time{}; results in {}",
                 summary.end_time - settings.start,
                 summary.end_time,
@@ -97,7 +97,7 @@ fn kept_results(output: &Path, last_time: Option<f64>) -> String {
 fn load_fmu(spec: &FmuSpec) -> Result<Box<dyn Participant>, String> {
     let fmu = Fmu::open(&spec.path).map_err(|e| e.to_string())?;
     for warning in fmu.warnings() {
-        eprintln!(
+        crate::eprintln_or_drop!(
             "warning: {} ({}): {warning}",
             spec.name,
             spec.path.display()
@@ -157,7 +157,7 @@ impl Observer for Progress {
         self.last_print = Instant::now();
         self.printed = true;
         let percent = 100.0 * step as f64 / self.steps as f64;
-        eprint!(
+        crate::eprint_or_drop!(
             "\r{percent:5.1} %  t = {time:.3} s of {:.3} s  ({:.1} s wall time)",
             self.stop,
             self.started.elapsed().as_secs_f64()
@@ -167,7 +167,7 @@ impl Observer for Progress {
 
     fn finished(&mut self) -> Result<(), ObserverError> {
         if self.printed {
-            eprintln!();
+            crate::eprintln_or_drop!();
         }
         Ok(())
     }

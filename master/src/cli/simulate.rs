@@ -95,7 +95,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .output_file
         .as_ref()
         .map_or("standard output".to_owned(), |p| p.display().to_string());
-    eprintln!(
+    crate::eprintln_or_drop!(
         "qcar: simulated t = {} s to {} s in {} steps of {} s; {} rows written to {target}; \
          wall time {:.3} s{}",
         summary.start,
@@ -122,7 +122,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let started = Instant::now();
     let fmu = Fmu::open(&args.fmu)?;
     for warning in fmu.warnings() {
-        eprintln!("qcar: {}: {warning}", args.fmu.display());
+        crate::eprintln_or_drop!("qcar: {}: {warning}", args.fmu.display());
     }
     let md = fmu.description();
     let settings = Settings::new(args, md)?;
@@ -491,7 +491,7 @@ impl Progress {
         }
         self.last = Instant::now();
         let percent = 100.0 * (t - self.start) / (self.stop - self.start);
-        eprintln!("qcar: {percent:.0} % (t = {t} s of {} s)", self.stop);
+        crate::eprintln_or_drop!("qcar: {percent:.0} % (t = {t} s of {} s)", self.stop);
     }
 }
 

@@ -368,7 +368,7 @@ fn progress(count: usize, total: usize, def: &RunDef, result: &anyhow::Result<Ru
                 .windows
                 .get(1)
                 .map_or(0.0, |w| w.peak_abs_zs_ddot);
-            eprintln!(
+            crate::eprintln_or_drop!(
                 "[{count}/{total}] {}: {:.1} s simulated in {:.2} s wall time; peak |zs''| at \
                  the down-step {down:.3} m/s^2",
                 def.id,
@@ -376,7 +376,7 @@ fn progress(count: usize, total: usize, def: &RunDef, result: &anyhow::Result<Ru
                 run.wall
             );
         }
-        Err(error) => eprintln!("[{count}/{total}] {}: failed: {error:#}", def.id),
+        Err(error) => crate::eprintln_or_drop!("[{count}/{total}] {}: failed: {error:#}", def.id),
     }
 }
 
@@ -736,7 +736,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let out = &args.output_dir;
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the folder {}", out.display()))?;
-    eprintln!(
+    crate::eprintln_or_drop!(
         "running {} runs of the thesis experiments 4.1 to 4.5 (50 s each at 1 ms) on {} \
          threads; plant {}, controller {}",
         RUNS.len(),
@@ -752,7 +752,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         figure.write_png(&out.join(format!("{}.png", def.stem())))?;
         figure.write_svg(&out.join(format!("{}.svg", def.stem())))?;
     }
-    eprintln!("wrote {} figures (PNG and SVG)", FIGURES.len());
+    crate::eprintln_or_drop!("wrote {} figures (PNG and SVG)", FIGURES.len());
     let detections: Vec<Option<Detection>> = runs.iter().map(|r| detection(&r.trace)).collect();
     let report_runs: Vec<ReportRun> = runs
         .iter()
@@ -786,7 +786,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &out.join("report.md"),
         &report::markdown(&report_runs, &figures, &fmus.plant, &fmus.controller),
     )?;
-    eprintln!(
+    crate::eprintln_or_drop!(
         "done in {:.1} s wall time: {} CSVs, summary.csv and report.md in {}",
         started.elapsed().as_secs_f64(),
         runs.len(),

@@ -53,7 +53,7 @@ pub struct StderrSink;
 
 impl MessageSink for StderrSink {
     fn log(&self, message: &LogMessage<'_>) {
-        eprintln!("{message}");
+        crate::eprintln_or_drop!("{message}");
     }
 }
 
