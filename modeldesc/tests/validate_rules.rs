@@ -112,6 +112,17 @@ fn initial_must_be_allowed_for_the_pair() {
 }
 
 #[test]
+fn a_wrong_initial_is_one_problem_not_two() {
+    // A fixed parameter with its (required) start value, but initial="calculated": the fault
+    // is the initial, and the start value must not be blamed as well.
+    let mut md = common::valid();
+    var(&mut md, "mode").initial = Some(Initial::Calculated);
+    let problems = only(&md, Rule::Initial);
+    assert_eq!(problems.len(), 1, "{problems:#?}");
+    names(&problems, "mode", "initial \"calculated\" is not allowed");
+}
+
+#[test]
 fn start_values_where_required_and_only_there() {
     let mut md = common::valid();
     real(&mut md, "a_s").start = Some(1.0);

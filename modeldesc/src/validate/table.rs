@@ -37,23 +37,29 @@ pub(super) fn check(md: &ModelDescription, problems: &mut Vec<Problem>) {
             let message = "canHandleMultipleSetPerTimeInstant is only defined for inputs";
             problems.push(Problem::variable_error(Rule::MultipleSet, &v.name, message));
         }
-        check_initial(v, causality, variability, problems);
-        check_start(v, causality, problems);
+        if check_initial(v, causality, variability, problems) {
+            check_start(v, causality, problems);
+        } else {
+            // The start value's rules follow from `initial`, which is the fault here: judged by
+            // a wrong `initial`, a correct start value would be reported as a second error.
+            check_start_without_initial(v, causality, problems);
+        }
     }
 }
 
+/// Whether `initial` is absent or allowed; a problem is pushed if not.
 fn check_initial(
     v: &ScalarVariable,
     causality: Causality,
     variability: Variability,
     problems: &mut Vec<Problem>,
-) {
+) -> bool {
     let Some(initial) = v.initial else {
-        return;
+        return true;
     };
     let allowed = allowed_initials(causality, variability);
     if allowed.contains(&initial) {
-        return;
+        return true;
     }
     let message = if allowed.is_empty() {
         format!("a {variability} {causality} must not have an initial attribute")
@@ -65,6 +71,21 @@ fn check_initial(
         )
     };
     problems.push(Problem::variable_error(Rule::Initial, &v.name, message));
+    false
+}
+
+/// The start-value rules that do not depend on `initial`.
+fn check_start_without_initial(
+    v: &ScalarVariable,
+    causality: Causality,
+    problems: &mut Vec<Problem>,
+) {
+    let message = match (causality, v.kind.has_start()) {
+        (Causality::Independent, true) => "the independent variable must not have a start value",
+        (Causality::Input, false) => "an input must have a start value",
+        _ => return,
+    };
+    problems.push(Problem::variable_error(Rule::StartValue, &v.name, message));
 }
 
 fn check_start(v: &ScalarVariable, causality: Causality, problems: &mut Vec<Problem>) {
