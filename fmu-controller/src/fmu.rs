@@ -737,16 +737,17 @@ impl Model for SuspensionController {
     /// A master's set of the measurements: applied together, checked once.
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
         let mut inputs = self.inputs;
-        let all_inputs = vrs.iter().zip(values).all(|(vr, value)| {
-            Self::input_mut(&mut inputs, *vr)
-                .map(|slot| *slot = *value)
-                .is_some()
-        });
-        if !all_inputs {
-            return vrs
-                .iter()
-                .zip(values)
-                .try_for_each(|(vr, value)| self.set_real(*vr, *value));
+        for (vr, value) in vrs.iter().zip(values) {
+            match Self::input_mut(&mut inputs, *vr) {
+                Some(slot) => *slot = *value,
+                // Parameters among them: one at a time, as fmi2SetReal of each would.
+                None => {
+                    return vrs
+                        .iter()
+                        .zip(values)
+                        .try_for_each(|(vr, value)| self.set_real(*vr, *value));
+                }
+            }
         }
         if let Some(running) = &mut self.running {
             running

@@ -315,7 +315,7 @@ impl Running {
     }
 
     /// After any change of the plant.
-    fn refresh(&mut self) {
+    fn forget_outputs(&mut self) {
         self.outputs.take();
     }
 }
@@ -445,7 +445,7 @@ impl Model for QuarterCar {
                     .map_err(ModelError::invalid)?,
                 _ => return Err(ModelError::invalid(format!("no Real input {r}"))),
             }
-            running.refresh();
+            running.forget_outputs();
         }
         match r {
             vr::ZR => self.zr = value,
@@ -501,7 +501,7 @@ impl Model for QuarterCar {
         };
         match result {
             Ok(_) => {
-                running.refresh();
+                running.forget_outputs();
                 Ok(())
             }
             Err(error @ StepError::Chattering { .. }) => {
@@ -527,7 +527,7 @@ impl Model for QuarterCar {
             .plant
             .set_input_derivative(input, order, value)
             .map_err(ModelError::invalid)?;
-        running.refresh();
+        running.forget_outputs();
         Ok(())
     }
 

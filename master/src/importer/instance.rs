@@ -381,7 +381,6 @@ impl FmuInstance {
         call: &'static str,
     ) -> Result<(), ParticipantError> {
         match status {
-            fmi2Status::OK => Ok(()),
             fmi2Status::WARNING => {
                 self.log.note(
                     status,
