@@ -1,8 +1,8 @@
 //! FMI 2.0 modelDescription.xml: the types, a writer, a strict reader and a validator.
 //!
 //! Both sides of the project use it: the FMU export layer builds a [`ModelDescription`] from a
-//! model's variable table and [`write`]s it at packaging time; the co-simulation master
-//! [`read`]s any vendor's file and [`validate`]s it before running.
+//! model's variable table and [`write()`]s it at packaging time; the co-simulation master
+//! [`read()`]s any vendor's file and [`validate()`]s it before running.
 //!
 //! Reading and writing work directly on quick-xml's event reader and a small indenting emitter
 //! rather than through serde: errors must name the element and line, children come in the
