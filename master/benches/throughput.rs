@@ -12,7 +12,7 @@
 
 use std::path::Path;
 
-use master::experiment::Experiment;
+use engine::experiment::Experiment;
 use master::sweep::{Variation, sweep};
 
 fn main() {

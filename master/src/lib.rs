@@ -1,41 +1,11 @@
-//! qcar: an FMI 2.0 Co-Simulation master.
-//!
-//! It imports any FMI 2.0 CS FMU (`importer`), couples participants (`system`) with a
-//! co-simulation `algorithm`, feeds them from built-in `road` sources, and streams `results`.
-//! It knows FMI and systems, never the quarter car: the thesis experiments are data files.
+//! qcar, the application: the command line (`cli`) and the studies of the thesis on top of the
+//! co-simulation [`engine`]: metrics (ISO 2631 comfort, tire load, travel), plots, the report
+//! and parameter sweeps.
 
-/// `eprintln!` that drops the message when standard error cannot take it (`qcar ... 2>&1 |
-/// head` closes the pipe): `eprintln!` would panic there and end a run half-way, and a
-/// diagnostic nobody can read is no reason to lose results.
-#[macro_export]
-macro_rules! eprintln_or_drop {
-    ($($arg:tt)*) => {{
-        use ::std::io::Write as _;
-        let _ = ::std::writeln!(::std::io::stderr(), $($arg)*);
-    }};
-}
+pub use engine::{eprint_or_drop, eprintln_or_drop};
 
-/// `eprint!`, likewise.
-#[macro_export]
-macro_rules! eprint_or_drop {
-    ($($arg:tt)*) => {{
-        use ::std::io::Write as _;
-        let _ = ::std::write!(::std::io::stderr(), $($arg)*);
-    }};
-}
-
-pub mod algorithm;
 pub mod cli;
-pub mod crosscheck;
-pub mod experiment;
-pub mod importer;
-pub mod input;
 pub mod metrics;
-pub mod participant;
 pub mod plot;
 pub mod report;
-pub mod results;
-pub mod road;
-pub mod ssp;
 pub mod sweep;
-pub mod system;

@@ -14,10 +14,10 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::algorithm::{self, Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
-use crate::experiment::{Experiment, ExperimentError, FmuSpec, Located, StartValue};
-use crate::importer::{Fmu, ImportError, InstanceOptions};
-use crate::participant::{Participant, PortType};
+use engine::algorithm::{self, Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
+use engine::experiment::{Experiment, ExperimentError, FmuSpec, Located, StartValue};
+use engine::importer::{Fmu, ImportError, InstanceOptions};
+use engine::participant::{Participant, PortType};
 
 /// Which start value a sweep varies, and over which values.
 #[derive(Debug, Clone, PartialEq)]

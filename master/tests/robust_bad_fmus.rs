@@ -5,6 +5,7 @@
 // Helpers of a test file fail loudly, like the tests themselves.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+#[path = "../../engine/tests/importer_support/mod.rs"]
 mod importer_support;
 
 use std::fs;

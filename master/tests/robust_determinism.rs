@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use master::importer::{Fmu, FmuInstance, InstanceOptions};
-use master::participant::{Participant, Snapshot};
+use engine::importer::{Fmu, FmuInstance, InstanceOptions};
+use engine::participant::{Participant, Snapshot};
 
 /// QuarterCar.fmu and SuspensionController.fmu, packaged (debug builds) once per process.
 fn fmus() -> &'static (PathBuf, PathBuf) {

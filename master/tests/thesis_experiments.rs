@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
+use engine::experiment::Experiment;
 use master::cli::thesis::{RUNS, RunDef, experiment};
-use master::experiment::Experiment;
 use toml::Value;
 
 fn folder() -> std::path::PathBuf {

@@ -4,8 +4,8 @@
 
 mod thesis_support;
 
+use engine::experiment::{Located, StartValue};
 use master::cli::thesis::{RunResult, columns, experiment, run_all, run_def, run_experiment};
-use master::experiment::{Located, StartValue};
 use master::metrics::{RunMetrics, Trace};
 
 fn runs(ids: &[&str]) -> Vec<RunResult> {

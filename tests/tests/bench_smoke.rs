@@ -5,11 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use cross_tool_tests::fmus;
-use master::algorithm;
-use master::experiment::Experiment;
-use master::importer::{Fmu, InstanceOptions};
-use master::participant::Participant;
-use master::results::CsvWriter;
+use engine::algorithm;
+use engine::experiment::Experiment;
+use engine::importer::{Fmu, InstanceOptions};
+use engine::participant::Participant;
+use engine::results::CsvWriter;
 use master::sweep::{Variation, sweep};
 use xtask::bench::{BenchOptions, Verdict};
 

@@ -157,8 +157,8 @@ fn a_multi_rate_experiment_is_refused_with_the_reason() {
         .unwrap()
         .replace("[fmus.controller]\n", "[fmus.controller]\nstep = 2e-3\n");
     std::fs::write(&jacobi, text).unwrap();
-    let experiment = master::experiment::Experiment::read(&jacobi).unwrap();
-    let error = master::ssp::export(&experiment, &dir.path().join("x.ssp")).unwrap_err();
+    let experiment = engine::experiment::Experiment::read(&jacobi).unwrap();
+    let error = engine::ssp::export(&experiment, &dir.path().join("x.ssp")).unwrap_err();
     let message = error.to_string();
     assert!(
         message.contains("controller") && message.contains("per-component step"),

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use crate::experiment::Experiment;
-use crate::ssp;
+use engine::experiment::Experiment;
+use engine::ssp;
 
 /// Arguments of `qcar export-ssp`.
 #[derive(Debug, clap::Args)]

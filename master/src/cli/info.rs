@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use modeldesc::{ModelDescription, ScalarVariable, VariableKind};
 
-use crate::importer::Fmu;
+use engine::importer::Fmu;
 
 /// Arguments of `qcar info`.
 #[derive(Debug, clap::Args)]

@@ -8,12 +8,12 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 
-use crate::algorithm::{self, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
-use crate::experiment::{Assembled, Experiment, FmuSpec};
-use crate::importer::Fmu;
-use crate::importer::instance::InstanceOptions;
-use crate::participant::Participant;
-use crate::results::CsvWriter;
+use engine::algorithm::{self, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
+use engine::experiment::{Assembled, Experiment, FmuSpec};
+use engine::importer::Fmu;
+use engine::importer::instance::InstanceOptions;
+use engine::participant::Participant;
+use engine::results::CsvWriter;
 
 /// Arguments of `qcar run`.
 #[derive(Debug, clap::Args)]

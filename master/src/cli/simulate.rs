@@ -20,11 +20,11 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, bail};
 use modeldesc::{Causality, ModelDescription, ScalarVariable, ValueType};
 
-use crate::importer::ports::port_type;
-use crate::importer::{Fmu, FmuInstance, InstanceOptions};
-use crate::input::InputTable;
-use crate::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
-use crate::results::csv::{Cell, CsvFile};
+use engine::importer::ports::port_type;
+use engine::importer::{Fmu, FmuInstance, InstanceOptions};
+use engine::input::InputTable;
+use engine::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
+use engine::results::csv::{Cell, CsvFile};
 
 /// Number of output points when neither the arguments nor the FMU give an interval (as fmpy).
 const DEFAULT_POINTS: f64 = 500.0;

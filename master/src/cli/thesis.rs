@@ -14,16 +14,16 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 
-use crate::algorithm::{self, Observer};
-use crate::experiment::{Assembled, Experiment, FmuSpec};
-use crate::importer::Fmu;
-use crate::importer::instance::InstanceOptions;
 use crate::metrics::run::WindowMetrics;
 use crate::metrics::{Columns, RunMetrics, StepWindow, Trace, TraceRecorder};
-use crate::participant::Participant;
 use crate::plot::{Figure, Series};
 use crate::report::{self, Detection, ReportRun};
-use crate::results::CsvWriter;
+use engine::algorithm::{self, Observer};
+use engine::experiment::{Assembled, Experiment, FmuSpec};
+use engine::importer::Fmu;
+use engine::importer::instance::InstanceOptions;
+use engine::participant::Participant;
+use engine::results::CsvWriter;
 
 /// Arguments of `qcar thesis`.
 #[derive(Debug, clap::Args)]

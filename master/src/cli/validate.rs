@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::bail;
 use modeldesc::Severity;
 
-use crate::importer::Fmu;
+use engine::importer::Fmu;
 
 /// Arguments of `qcar validate`.
 #[derive(Debug, clap::Args)]

@@ -7,8 +7,8 @@
 use std::path::Path;
 
 use super::MetricsError;
-use crate::algorithm::{Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
-use crate::participant::PortType;
+use engine::algorithm::{Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
+use engine::participant::PortType;
 
 /// Time and named columns of equal length.
 #[derive(Debug, Clone, Default, PartialEq)]

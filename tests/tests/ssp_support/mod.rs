@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Parser;
 use cross_tool_tests::fmus;
-use master::crosscheck::{BandScore, band_score};
+use engine::crosscheck::{BandScore, band_score};
 use serde_json::Value;
 
 pub const STEP: f64 = 1e-3;

@@ -7,9 +7,9 @@ mod system_mocks;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use master::algorithm::{self, Method, RunError, Settings};
-use master::participant::Direction;
-use master::system::System;
+use engine::algorithm::{self, Method, RunError, Settings};
+use engine::participant::Direction;
+use engine::system::System;
 use system_mocks::{Collect, Log, Mock, first_order, gain, port};
 
 const H: f64 = 0.1;
@@ -335,13 +335,13 @@ fn time_is_start_plus_n_h_without_drift() {
         worst_ulps: f64,
         last: f64,
     }
-    impl master::algorithm::Observer for Times {
+    impl engine::algorithm::Observer for Times {
         fn observed(
             &mut self,
             step: u64,
             time: f64,
-            _: &master::algorithm::Values,
-        ) -> Result<(), master::algorithm::ObserverError> {
+            _: &engine::algorithm::Values,
+        ) -> Result<(), engine::algorithm::ObserverError> {
             let exact = 2.0 + step as f64 / 1000.0;
             let ulp = f64::EPSILON * exact;
             self.worst_ulps = self.worst_ulps.max((time - exact).abs() / ulp);
@@ -400,7 +400,7 @@ fn a_discarded_step_ends_the_run_cleanly_at_the_last_good_point() {
 /// (road, then force) and read twice (before and after the force).
 #[test]
 fn exchanges_are_batched_per_participant() {
-    use master::algorithm::schedule::{self, Exchange};
+    use engine::algorithm::schedule::{self, Exchange};
     let road = Mock::new("road", vec![port("zr", Direction::Output, 0, Some(vec![]))]);
     let plant = Mock::new(
         "plant",

@@ -4,10 +4,10 @@
 
 mod system_mocks;
 
-use master::algorithm::{self, Method, Settings};
-use master::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
-use master::results::CsvWriter;
-use master::system::System;
+use engine::algorithm::{self, Method, Settings};
+use engine::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
+use engine::results::CsvWriter;
+use engine::system::System;
 use system_mocks::{Collect, first_order};
 
 /// A participant with one output of each type: a real with awkward digits, the step count as an

@@ -9,8 +9,8 @@ use std::fs;
 use std::io::Write;
 use std::path::Path;
 
+use engine::importer::{Fmu, ImportError};
 use importer_support::{DECAY_XML, FmuFiles, scratch};
-use master::importer::{Fmu, ImportError};
 use zip::write::SimpleFileOptions;
 
 fn archive_with(path: &Path, entries: &[(&str, &[u8])]) {
@@ -51,7 +51,7 @@ fn entries_escaping_the_folder_are_refused_by_name_and_nothing_is_written_outsid
     ] {
         // The bad entry comes after a good one: still nothing at all is written.
         archive_with(&fmu, &[("resources/ok.txt", b"fine"), (evil, b"gotcha")]);
-        let error = master::importer::archive::extract(&fmu, &target).unwrap_err();
+        let error = engine::importer::archive::extract(&fmu, &target).unwrap_err();
         assert!(
             matches!(error, ImportError::UnsafeEntry { ref entry, .. } if entry == evil),
             "{error}"
@@ -197,7 +197,7 @@ fn an_archive_that_unpacks_past_the_cap_is_stopped() {
     assert!(fs::metadata(&fmu).unwrap().len() < 64 << 10);
     let target = dir.join("out");
     fs::create_dir(&target).unwrap();
-    let error = master::importer::archive::extract_limited(&fmu, &target, 1 << 20).unwrap_err();
+    let error = engine::importer::archive::extract_limited(&fmu, &target, 1 << 20).unwrap_err();
     assert!(
         matches!(error, ImportError::TooLarge { limit: 1048576, .. }),
         "{error}"

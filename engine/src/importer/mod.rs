@@ -2,8 +2,8 @@
 //! description, load its binary, and drive an instance through the [`Participant`] interface.
 //!
 //! ```no_run
-//! use master::importer::{Fmu, InstanceOptions};
-//! use master::participant::Participant;
+//! use engine::importer::{Fmu, InstanceOptions};
+//! use engine::participant::Participant;
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let fmu = Fmu::open("QuarterCar.fmu".as_ref())?; // unpacked to a temporary folder

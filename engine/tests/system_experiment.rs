@@ -6,9 +6,9 @@ mod system_mocks;
 
 use std::path::Path;
 
-use master::algorithm::{self, Method};
-use master::experiment::{ErrorKind, Experiment, ExperimentError, FmuSpec};
-use master::participant::{Direction, Participant, Port, PortType};
+use engine::algorithm::{self, Method};
+use engine::experiment::{ErrorKind, Experiment, ExperimentError, FmuSpec};
+use engine::participant::{Direction, Participant, Port, PortType};
 use system_mocks::{Collect, Mock, first_order, port};
 
 const FILE: &str = "/experiments/test.toml";

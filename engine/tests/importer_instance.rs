@@ -7,9 +7,9 @@ mod importer_support;
 
 use std::sync::Arc;
 
+use engine::importer::{Fmu, ImportError, InstanceOptions};
+use engine::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
 use importer_support::{Capture, FmuFiles, GUID, exact, library, scratch};
-use master::importer::{Fmu, ImportError, InstanceOptions};
-use master::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
 
 // Value references of decay.c.
 const X: u32 = 0;
@@ -143,7 +143,7 @@ fn unknown_references_and_mismatched_lengths_are_refused_before_the_fmu() {
     assert_eq!(plant.do_step(0.0, 0.1).unwrap(), StepOutcome::Completed);
 }
 
-fn failing(mode: i32, name: &str) -> (master::importer::FmuInstance, Arc<Capture>) {
+fn failing(mode: i32, name: &str) -> (engine::importer::FmuInstance, Arc<Capture>) {
     let fmu = open(name, &FmuFiles::decay());
     let capture = Arc::new(Capture::default());
     let mut plant = fmu.instantiate("plant", &options(&capture)).unwrap();
@@ -305,7 +305,7 @@ fn saved_states_restore_the_run_exactly() {
     assert_eq!(before, after);
     assert_eq!(before[0], (-0.1f64).exp());
     let error = plant
-        .restore_state(&master::participant::Snapshot(vec![1, 2, 3]))
+        .restore_state(&engine::participant::Snapshot(vec![1, 2, 3]))
         .unwrap_err();
     assert!(
         error.to_string().contains("fmi2DeSerializeFMUstate"),

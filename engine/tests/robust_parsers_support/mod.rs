@@ -14,8 +14,8 @@
 use std::fs;
 use std::path::Path;
 
-use master::input::InputTable;
-use master::participant::PortType;
+use engine::input::InputTable;
+use engine::participant::PortType;
 
 /// Any text as a modelDescription.xml.
 pub fn model_description(bytes: &[u8]) {
@@ -44,7 +44,7 @@ pub fn archive(bytes: &[u8]) {
     fs::write(&fmu, bytes).unwrap();
     let target = parent.path().join("out");
     fs::create_dir(&target).unwrap();
-    let result = master::importer::archive::extract_limited(&fmu, &target, 1 << 20);
+    let result = engine::importer::archive::extract_limited(&fmu, &target, 1 << 20);
     let mut beside: Vec<String> = fs::read_dir(parent.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -165,7 +165,7 @@ pub fn experiment(bytes: &[u8]) {
         return;
     };
     let path = Path::new("/nonexistent/fuzz.toml");
-    if let Err(error) = master::experiment::Experiment::parse(text, path) {
+    if let Err(error) = engine::experiment::Experiment::parse(text, path) {
         assert_eq!(error.file, path);
         assert!(
             error.line <= text.lines().count() + 1,

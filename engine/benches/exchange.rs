@@ -12,12 +12,12 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use master::algorithm::{Column, Layout, Observer, RunInfo, Values};
-use master::importer::{Fmu, InstanceOptions};
-use master::participant::{Direction, Participant, PortType};
-use master::results::CsvWriter;
-use master::results::csv::{Cell, CsvFile};
-use master::system::PortId;
+use engine::algorithm::{Column, Layout, Observer, RunInfo, Values};
+use engine::importer::{Fmu, InstanceOptions};
+use engine::participant::{Direction, Participant, PortType};
+use engine::results::CsvWriter;
+use engine::results::csv::{Cell, CsvFile};
+use engine::system::PortId;
 
 /// The plant FMU as `cargo xtask fmu` writes it: `$QCAR_BENCH_FMU`, else `fmu/QuarterCar.fmu`
 /// in the target folder. (Packaging it from here would link both model crates, whose fmi2*

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Mutex, OnceLock};
 
-use master::importer::{LogMessage, MessageSink};
+use engine::importer::{LogMessage, MessageSink};
 use zip::write::SimpleFileOptions;
 
 pub const GUID: &str = "{8c4e810f-3df3-4a00-8276-176fa3c9f000}";
@@ -112,7 +112,11 @@ pub fn library(defines: &[&str]) -> PathBuf {
         .join("-");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("decay{suffix}.so"));
     let partial = out.with_extension(format!("so.{}", std::process::id()));
-    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/importer_support/decay.c");
+    // CARGO_MANIFEST_DIR is the crate of the test that includes this module (engine or master).
+    let source = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../engine/tests/importer_support/decay.c"
+    ));
     let status = Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".to_owned()))
         .args(["-shared", "-fPIC", "-O1", "-Wall", "-Wextra"])
         .arg(format!("-DGUID=\"{GUID}\""))

@@ -5,8 +5,8 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use master::algorithm::{Layout, Observer, ObserverError, RunInfo, Values};
-use master::participant::{
+use engine::algorithm::{Layout, Observer, ObserverError, RunInfo, Values};
+use engine::participant::{
     Direction, Participant, ParticipantError, Port, PortType, Snapshot, StepOutcome,
 };
 

@@ -5,12 +5,12 @@ mod system_mocks;
 
 use std::f64::consts::PI;
 
-use master::algorithm::{self, Method, Settings};
-use master::participant::{Participant, PortType};
-use master::road::{
+use engine::algorithm::{self, Method, Settings};
+use engine::participant::{Participant, PortType};
+use engine::road::{
     Profile, RandomRoad, RandomRoadSpec, Road, RoadClass, RoadError, Step, Table, TableAxis,
 };
-use master::system::System;
+use engine::system::System;
 use system_mocks::Collect;
 
 fn thesis_steps() -> Profile {

@@ -11,8 +11,8 @@ mod robust_parsers_support;
 use std::io::Write;
 use std::path::Path;
 
+use engine::experiment::{ErrorKind, Experiment};
 use importer_support::{DECAY_XML, FmuFiles};
-use master::experiment::{ErrorKind, Experiment};
 use robust_parsers_support as check;
 use robust_parsers_support::{Rng, mutate};
 use zip::write::SimpleFileOptions;
@@ -244,8 +244,8 @@ fn a_missing_file_names_the_experiment_line_and_the_missing_file() {
 
 #[test]
 fn the_faults_these_tests_found_stay_fixed() {
-    use master::input::InputTable;
-    use master::participant::PortType;
+    use engine::input::InputTable;
+    use engine::participant::PortType;
     // Interpolating between values of opposite sign near the largest f64 gave NaN.
     let text = "time,u\n0,1e308\n1,-1e308\n";
     let table = InputTable::parse(text, "t.csv", |_| Some(PortType::Real)).unwrap();
