@@ -123,7 +123,7 @@ pub fn library(defines: &[&str]) -> PathBuf {
         .args(defines)
         .arg("-o")
         .arg(&partial)
-        .arg(&source)
+        .arg(source)
         .arg("-lm")
         .status()
         .unwrap();
