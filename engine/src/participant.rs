@@ -13,6 +13,15 @@ pub enum PortType {
     Real,
     Integer,
     Boolean,
+    /// Set as a start value or parameter; not exchanged between participants or recorded.
+    String,
+}
+
+/// One item of an enumeration type: its name and the integer that stands for it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EnumerationItem {
+    pub name: String,
+    pub value: i32,
 }
 
 /// Whether a port is read from or written to the participant during a run.
@@ -22,6 +31,9 @@ pub enum Direction {
     Output,
     /// Set before initialisation only (FMI parameters); never connected.
     Parameter,
+    /// Read only, never set or connected: calculated parameters and local variables, which a
+    /// run may record.
+    Local,
 }
 
 /// One named, typed value of a participant.
@@ -103,6 +115,24 @@ pub trait Participant {
     fn get_integer(&mut self, refs: &[u32], values: &mut [i32]) -> Result<(), ParticipantError>;
     fn set_boolean(&mut self, refs: &[u32], values: &[bool]) -> Result<(), ParticipantError>;
     fn get_boolean(&mut self, refs: &[u32], values: &mut [bool]) -> Result<(), ParticipantError>;
+
+    /// Sets String parameters or inputs (FMI fmi2SetString); most participants have none.
+    fn set_string(&mut self, refs: &[u32], _values: &[&str]) -> Result<(), ParticipantError> {
+        match refs.first() {
+            None => Ok(()),
+            Some(&reference) => Err(ParticipantError::UnknownReference {
+                participant: self.name().to_owned(),
+                kind: PortType::String,
+                reference,
+            }),
+        }
+    }
+
+    /// The items of port `port`'s enumeration type, when it has one, so start values may name
+    /// an item (`law = "skyhook"`) instead of its number.
+    fn enumeration(&self, _port: usize) -> Option<&[EnumerationItem]> {
+        None
+    }
 
     /// Advance from `time` to `time + step`.
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError>;

@@ -72,10 +72,12 @@ mod tests {
     fn system() -> SspSystem {
         let road = Road::new(
             "road",
-            Profile::Steps(vec![Step {
-                time: 0.005,
-                height: 0.1,
-            }]),
+            Profile::Steps {
+                steps: vec![Step {
+                    time: 0.005,
+                    height: 0.1,
+                }],
+            },
         )
         .unwrap();
         SspSystem {

@@ -162,12 +162,12 @@ fn quarter_car_like(log: &Log, controller_input: &str) -> System {
     system
 }
 
-/// The calls of the first communication point, after initialisation and before any step.
+/// The exchanges of the first communication point (initialisation left out), before any step.
 fn first_point_calls(log: &Log) -> Vec<String> {
     log.borrow()
         .iter()
-        .skip_while(|c| c.ends_with("initialize[]"))
         .take_while(|c| !c.contains(".step"))
+        .filter(|c| !c.ends_with("initialize[]"))
         .cloned()
         .collect()
 }
@@ -190,6 +190,24 @@ fn gauss_seidel_order_follows_the_feedthrough_dependencies() {
             "plant.set[1]",
         ],
         "with no observer only the connected outputs are read"
+    );
+    // Each participant is initialised right before its first read, so the inputs set before
+    // are its initial inputs (the plant starts on the road's height); the controller's force
+    // reaches the plant after the plant's initialisation, since the force depends on it.
+    let calls: Vec<String> = log.borrow().iter().take(9).cloned().collect();
+    assert_eq!(
+        calls,
+        [
+            "road.initialize[]",
+            "road.get[0]",
+            "plant.set[0]",
+            "plant.initialize[]",
+            "plant.get[11]",
+            "controller.set[0]",
+            "controller.initialize[]",
+            "controller.get[10]",
+            "plant.set[1]",
+        ]
     );
 }
 
@@ -369,15 +387,31 @@ fn time_is_start_plus_n_h_without_drift() {
     );
 }
 
+/// A stop time between grid points ends the run with a shortened step, as fmpy does.
 #[test]
-fn a_step_that_is_not_a_whole_number_of_steps_is_refused() {
+fn a_stop_time_off_the_grid_shortens_the_last_step() {
     let mut system = System::new();
     system
-        .add(Box::new(first_order("lag", 1.0, 1.0, 0.0)))
+        .add(Box::new(first_order("lag", 1.0, 1.0, 1.0)))
         .unwrap();
+    let mut collect = Collect::default();
     let settings = Settings::fixed(Method::Jacobi, 0.0, 1.05, 0.1);
-    let error = algorithm::run(&mut system, &settings, &mut []).unwrap_err();
-    assert!(error.to_string().contains("not a whole number"), "{error}");
+    let summary = algorithm::run(&mut system, &settings, &mut [&mut collect]).unwrap();
+    assert_eq!((summary.last_step, summary.end_time), (11, 1.05));
+    let times: Vec<f64> = collect.rows.iter().map(|(_, t, _)| *t).collect();
+    assert_eq!(times.len(), 12);
+    assert_eq!(times[10], 1.0);
+    assert_eq!(times[11], 1.05);
+    // x' = -x from 1 with u = 0: x(1.05) = exp(-1.05) (exact steps of 0.1 and one of 0.05).
+    let x = collect.series("lag.x");
+    assert!((x[11] - (-1.05f64).exp()).abs() < 1e-14, "{}", x[11]);
+    let error = algorithm::run(
+        &mut System::new(),
+        &Settings::fixed(Method::Jacobi, 0.0, -1.0, 0.1),
+        &mut [],
+    )
+    .unwrap_err();
+    assert!(error.to_string().contains("before the start"), "{error}");
 }
 
 #[test]

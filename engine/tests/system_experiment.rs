@@ -7,15 +7,17 @@ mod system_mocks;
 use std::path::Path;
 
 use engine::algorithm::{self, Method};
-use engine::experiment::{ErrorKind, Experiment, ExperimentError, FmuSpec};
+use engine::experiment::{Environment, ErrorKind, Experiment, ExperimentError};
+use engine::kinds::fmu::FmuSpec;
+use engine::kinds::road::RoadSpec;
 use engine::participant::{Direction, Participant, Port, PortType};
 use system_mocks::{Collect, Mock, first_order, port};
 
 const FILE: &str = "/experiments/test.toml";
 
 /// A "plant" lag driven by the road, and a "controller" gain, both mocks standing in for FMUs.
-fn load(spec: &FmuSpec) -> Result<Box<dyn Participant>, String> {
-    match spec.name.as_str() {
+fn load(name: &str, _path: &Path) -> Result<Box<dyn Participant>, String> {
+    match name {
         "plant" => {
             let mut plant = first_order("plant", 2.0, 2.0, 0.0);
             plant.ports.push(port("F", Direction::Input, 1, None));
@@ -86,14 +88,16 @@ fn a_full_experiment_reads_assembles_and_runs() {
     let experiment = Experiment::parse(GOOD, Path::new(FILE)).unwrap();
     assert_eq!(experiment.method, Method::GaussSeidel);
     assert_eq!(experiment.start_time, 0.0);
-    assert_eq!(experiment.fmus.len(), 2);
-    let controller = experiment
-        .fmus
+    let fmus: Vec<&FmuSpec> = experiment
+        .participants
         .iter()
-        .find(|f| f.name == "controller")
-        .unwrap();
+        .filter_map(|p| p.spec_as::<FmuSpec>())
+        .collect();
+    assert_eq!(fmus.len(), 2);
+    let controller = experiment.participant("controller").unwrap();
+    assert_eq!(controller.kind, "fmu");
     assert_eq!(
-        controller.path,
+        controller.spec_as::<FmuSpec>().unwrap().path,
         Path::new("/experiments/../fmus/controller.fmu")
     );
     assert_eq!(
@@ -106,7 +110,7 @@ fn a_full_experiment_reads_assembles_and_runs() {
     let with_rollback = GOOD.replace("step = 0.1\n", "step = 0.1\nrollback_halvings = 3\n");
     let parsed = Experiment::parse(&with_rollback, Path::new(FILE)).unwrap();
     assert_eq!(parsed.rollback, Some(3));
-    let mut assembled = experiment.assemble(load).unwrap();
+    let mut assembled = experiment.assemble(&Environment::new(&load)).unwrap();
     let names: Vec<&str> = assembled
         .system
         .participants()
@@ -132,7 +136,7 @@ fn a_full_experiment_reads_assembles_and_runs() {
 fn error_of(text: &str) -> ExperimentError {
     match Experiment::parse(text, Path::new(FILE)) {
         Err(e) => e,
-        Ok(experiment) => match experiment.assemble(load) {
+        Ok(experiment) => match experiment.assemble(&Environment::new(&load)) {
             Err(e) => e,
             Ok(_) => panic!("expected an error for:\n{text}"),
         },
@@ -195,8 +199,21 @@ fn an_unknown_key_names_its_line_and_the_key() {
 fn a_wrong_type_names_its_line() {
     let text = edit("path = \"plant.fmu\"", "path = 3");
     expect(&text, ErrorKind::WrongType, "path = 3", &["invalid type"]);
+    // A string is a start value (an enumeration item or a String), just not for a Real.
     let text = edit("start = {", "start = { gain = \"high\" }");
-    expect(&text, ErrorKind::WrongType, "gain = \"high\"", &["gain"]);
+    expect(
+        &text,
+        ErrorKind::TypeMismatch,
+        "gain = \"high\"",
+        &["gain", "Real"],
+    );
+    let text = edit("start = {", "start = { gain = [3.0] }");
+    expect(
+        &text,
+        ErrorKind::WrongType,
+        "gain = [3.0]",
+        &["gain", "array"],
+    );
 }
 
 #[test]
@@ -370,8 +387,13 @@ seed = 3
 count = 50
 "#;
     let experiment = Experiment::parse(text, &dir.path().join("roads.toml")).unwrap();
-    assert_eq!(experiment.roads.len(), 5);
-    let d = &experiment.roads[3].profile;
+    let roads: Vec<&RoadSpec> = experiment
+        .participants
+        .iter()
+        .filter_map(|p| p.spec_as::<RoadSpec>())
+        .collect();
+    assert_eq!(roads.len(), 5);
+    let d = &roads[3].profile;
     assert!((d.height(0.5) - 0.05).abs() < 1e-15);
     let error = Experiment::parse(
         &text.replace("kind = \"ramp\"", "kind = \"wave\""),
@@ -395,4 +417,214 @@ fn the_example_experiments_read() {
         }
     }
     assert!(count >= 3, "{count} examples in {}", folder.display());
+}
+
+/// GOOD written with `[participants.NAME]` tables: the same participants, the same run.
+const GOOD_AS_PARTICIPANTS: &str = r#"# a comment
+stop_time = 2.0
+step = 0.1
+algorithm = "gauss-seidel"
+connections = [
+    "road.zr -> plant.u",
+    "plant.x -> controller.v",
+    "controller.F -> plant.F",
+]
+
+[participants.plant]
+kind = "fmu"
+path = "plant.fmu"
+start = { gain = 3.0, mode = 2 }
+
+[participants.controller]
+kind = "fmu"
+path = "../fmus/controller.fmu"
+step = 0.2
+
+[participants.road]
+kind = "road"
+profile = { kind = "steps", steps = [{ time = 1.0, height = 0.1 }] }
+
+[output]
+file = "out.csv"
+interval = 0.5
+variables = ["plant.x", "road.zr"]
+"#;
+
+fn run_collect(experiment: &Experiment) -> Collect {
+    let mut assembled = experiment.assemble(&Environment::new(&load)).unwrap();
+    let mut collect = Collect::default();
+    algorithm::run(
+        &mut assembled.system,
+        &assembled.settings,
+        &mut [&mut collect],
+    )
+    .unwrap();
+    collect
+}
+
+#[test]
+fn participants_tables_are_the_same_as_fmus_and_roads_tables() {
+    let old = Experiment::parse(GOOD, Path::new(FILE)).unwrap();
+    let new = Experiment::parse(GOOD_AS_PARTICIPANTS, Path::new(FILE)).unwrap();
+    let describe = |e: &Experiment| {
+        let entries = e.participants.iter();
+        // Lines differ: `kind` takes one.
+        let start = |p: &engine::experiment::Entry| {
+            let values = p
+                .start
+                .iter()
+                .map(|(name, value)| (name.value.clone(), value.clone()));
+            values.collect::<Vec<_>>()
+        };
+        let described = entries.map(|p| (p.name.clone(), p.kind, p.step, start(p)));
+        described.collect::<Vec<_>>()
+    };
+    // Order: fmus, roads, participants, each by name; here all are participants.
+    let mut old_entries = describe(&old);
+    old_entries.sort_by(|a, b| a.0.cmp(&b.0));
+    assert_eq!(old_entries, describe(&new));
+    let profile = |e: &Experiment| {
+        let road = e.participant("road").unwrap();
+        road.spec_as::<RoadSpec>().unwrap().profile.clone()
+    };
+    assert_eq!(profile(&old), profile(&new));
+    assert_eq!(run_collect(&old).rows, run_collect(&new).rows);
+}
+
+#[test]
+fn a_participant_needs_a_known_kind() {
+    let text = GOOD_AS_PARTICIPANTS.replace("kind = \"road\"", "kind = \"raod\"");
+    expect(
+        &text,
+        ErrorKind::InvalidValue,
+        "kind = \"raod\"",
+        &["raod", "fmu, road, table"],
+    );
+    let text = GOOD_AS_PARTICIPANTS.replace("kind = \"road\"\n", "");
+    expect(
+        &text,
+        ErrorKind::WrongType,
+        "[participants.road]",
+        &["kind"],
+    );
+    let text = GOOD_AS_PARTICIPANTS.replace("step = 0.2", "step = 0.25");
+    expect(&text, ErrorKind::InvalidValue, "step = 0.25", &["multiple"]);
+    let text = GOOD_AS_PARTICIPANTS.replace("path = \"plant.fmu\"", "pth = \"plant.fmu\"");
+    expect(&text, ErrorKind::UnknownKey, "pth = ", &["pth"]);
+    let text = GOOD_AS_PARTICIPANTS.replace("kind = \"steps\"", "kind = \"stairs\"");
+    expect(&text, ErrorKind::UnknownKey, "stairs", &["stairs"]);
+}
+
+/// A kind of the application's own: one read function, one line in the registry.
+mod gain_kind {
+    use std::any::Any;
+    use std::sync::Arc;
+
+    use engine::experiment::{Environment, ParticipantSpec, SpecError, SpecTable};
+    use engine::participant::Participant;
+    use serde::Deserialize;
+
+    #[derive(Debug, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Gain {
+        pub k: f64,
+    }
+
+    pub fn read(table: &mut SpecTable) -> Result<Arc<dyn ParticipantSpec>, SpecError> {
+        Ok(Arc::new(table.parse::<Gain>()?))
+    }
+
+    impl ParticipantSpec for Gain {
+        fn build(&self, name: &str, _: &Environment) -> Result<Box<dyn Participant>, String> {
+            Ok(Box::new(super::system_mocks::gain(name, self.k)))
+        }
+
+        fn as_any(&self) -> &dyn Any {
+            self
+        }
+    }
+}
+
+#[test]
+fn an_application_registers_a_kind_of_its_own() {
+    use engine::experiment::Registry;
+    let text = "stop_time = 0.3\nstep = 0.1\nconnections = [\"road.zr -> double.u\"]\n\
+                [participants.double]\nkind = \"gain\"\nk = 2.0\n\
+                [participants.road]\nkind = \"road\"\n\
+                profile = { kind = \"ramp\", start = 0.0, duration = 1.0, height = 1.0 }\n";
+    let error = Experiment::parse(text, Path::new(FILE)).unwrap_err();
+    assert_eq!(
+        (error.kind, error.line),
+        (ErrorKind::InvalidValue, 5),
+        "{error}"
+    );
+    let registry = Registry::standard().with("gain", gain_kind::read);
+    let experiment = Experiment::parse_with(text, Path::new(FILE), &registry).unwrap();
+    let y = run_collect(&experiment).series("double.y");
+    // y = 2 zr(t) with zr the ramp t (road time is start + steps, so exact at 0.1 * n).
+    let expected: Vec<f64> = (0..4).map(|n| 2.0 * (0.1 * f64::from(n))).collect();
+    for (y, e) in y.iter().zip(&expected) {
+        assert!((y - e).abs() < 1e-15, "{y:?} vs {expected:?}");
+    }
+    let bad = text.replace("k = 2.0", "k = \"two\"");
+    let error = Experiment::parse_with(&bad, Path::new(FILE), &registry).unwrap_err();
+    assert_eq!(
+        (error.kind, error.line),
+        (ErrorKind::WrongType, 6),
+        "{error}"
+    );
+}
+
+#[test]
+fn start_values_name_enumeration_items_and_set_strings() {
+    use engine::experiment::{StartValue, set_start_value};
+    use engine::participant::EnumerationItem;
+    let mut mock = Mock::new(
+        "controller",
+        vec![
+            Port {
+                name: "law".to_owned(),
+                direction: Direction::Parameter,
+                kind: PortType::Integer,
+                reference: 0,
+                feedthrough: None,
+            },
+            Port {
+                name: "solver".to_owned(),
+                direction: Direction::Parameter,
+                kind: PortType::String,
+                reference: 1,
+                feedthrough: None,
+            },
+        ],
+    );
+    let item = |name: &str, value| EnumerationItem {
+        name: name.to_owned(),
+        value,
+    };
+    mock.enumeration = Some((0, vec![item("passive", 1), item("skyhook", 3)]));
+    let text = |t: &str| StartValue::Text(t.to_owned());
+    let word = |t: &str| StartValue::Word(t.to_owned());
+    set_start_value(&mut mock, 0, "c.law", &text("skyhook")).unwrap();
+    set_start_value(&mut mock, 0, "c.law", &word("passive")).unwrap();
+    set_start_value(&mut mock, 0, "c.law", &word("7")).unwrap();
+    set_start_value(&mut mock, 1, "c.solver", &text("Euler")).unwrap();
+    assert_eq!(
+        mock.set_values,
+        [
+            (0, "3".to_owned()),
+            (0, "1".to_owned()),
+            (0, "7".to_owned()),
+            (1, "Euler".to_owned())
+        ]
+    );
+    let error = set_start_value(&mut mock, 0, "c.law", &text("skyhok")).unwrap_err();
+    let message = error.to_string();
+    assert!(
+        message.contains("skyhok") && message.contains("passive = 1, skyhook = 3"),
+        "{message}"
+    );
+    // A quoted number is text: for an enumeration it must be an item's name.
+    assert!(set_start_value(&mut mock, 0, "c.law", &text("3")).is_err());
+    assert!(set_start_value(&mut mock, 1, "c.solver", &StartValue::Real(1.0)).is_err());
 }

@@ -129,9 +129,9 @@ fn reals_round_trip_exactly_and_the_interval_decimates() {
     let text = csv_of(&mut system, &settings, &["b.x"], 4);
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], r#""time","b.x""#);
-    // Points 0, 4 and 8 of 0..=10.
-    assert_eq!(lines.len(), 4);
-    for (row, n) in lines[1..].iter().zip([0usize, 4, 8]) {
+    // Points 0, 4 and 8 of 0..=10, and the last point, as fmpy writes it.
+    assert_eq!(lines.len(), 5);
+    for (row, n) in lines[1..].iter().zip([0usize, 4, 8, 10]) {
         let (time, value) = row.split_once(',').unwrap();
         assert_eq!(time.parse::<f64>().unwrap(), n as f64 * 0.1);
         assert_eq!(
@@ -147,10 +147,10 @@ fn recording_an_unknown_output_is_an_error() {
     system
         .add(Box::new(first_order("a", 1.0, 1.0, 0.0)))
         .unwrap();
-    let mut writer = CsvWriter::new(Vec::new(), "memory".to_owned(), vec!["a.u".to_owned()], 1);
+    let mut writer = CsvWriter::new(Vec::new(), "memory".to_owned(), vec!["a.y".to_owned()], 1);
     let settings = Settings::fixed(Method::GaussSeidel, 0.0, 1.0, 0.1);
     let error = algorithm::run(&mut system, &settings, &mut [&mut writer]).unwrap_err();
-    assert!(error.to_string().contains("cannot record `a.u`"), "{error}");
+    assert!(error.to_string().contains("cannot record `a.y`"), "{error}");
 }
 
 /// The run fails at t = 0.5 s in `do_step`: the file must hold the header and every point

@@ -14,16 +14,18 @@ use engine::system::System;
 use system_mocks::Collect;
 
 fn thesis_steps() -> Profile {
-    Profile::Steps(vec![
-        Step {
-            time: 1.0,
-            height: 0.1,
-        },
-        Step {
-            time: 25.0,
-            height: -0.1,
-        },
-    ])
+    Profile::Steps {
+        steps: vec![
+            Step {
+                time: 1.0,
+                height: 0.1,
+            },
+            Step {
+                time: 25.0,
+                height: -0.1,
+            },
+        ],
+    }
 }
 
 /// The value read at the communication point of a step is the value after the jump, also when
@@ -31,16 +33,18 @@ fn thesis_steps() -> Profile {
 #[test]
 fn a_step_shows_at_its_own_communication_point() {
     for (h, up, down) in [(0.01, 1.0, 25.0), (0.3, 0.9, 24.9), (0.1, 1.0, 25.0)] {
-        let profile = Profile::Steps(vec![
-            Step {
-                time: up,
-                height: 0.1,
-            },
-            Step {
-                time: down,
-                height: -0.1,
-            },
-        ]);
+        let profile = Profile::Steps {
+            steps: vec![
+                Step {
+                    time: up,
+                    height: 0.1,
+                },
+                Step {
+                    time: down,
+                    height: -0.1,
+                },
+            ],
+        };
         let mut system = System::new();
         system
             .add(Box::new(Road::new("road", profile).unwrap()))

@@ -3,21 +3,20 @@
 //!
 //! The thesis's users sweep gains by the thousand, and the runs share nothing, so they scale
 //! with cores as long as nothing is shared while they step. Each FMU archive is therefore
-//! unpacked once ([`Opened`]), but every run instantiates its own FMUs on the worker thread
+//! unpacked once (by the one [`Loader`]), but every run instantiates its own FMUs on the worker thread
 //! that runs it and drops them there: no instance ever crosses a thread, and no lock is taken
 //! in the step loop. A run records no file; an observer reduces one output to its RMS and peak,
 //! which is what a sweep compares.
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use thiserror::Error;
 
 use engine::algorithm::{self, Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
-use engine::experiment::{Experiment, ExperimentError, FmuSpec, Located, StartValue};
-use engine::importer::{Fmu, ImportError, InstanceOptions};
-use engine::participant::{Participant, PortType};
+use engine::experiment::{Environment, Experiment, ExperimentError, StartValue};
+use engine::loader::Loader;
+use engine::participant::PortType;
 
 /// Which start value a sweep varies, and over which values.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,14 +59,8 @@ impl SweepReport {
 /// Why a sweep could not run.
 #[derive(Debug, Error)]
 pub enum SweepError {
-    #[error("the experiment has no FMU instance `{0}` to vary")]
+    #[error("the experiment has no instance `{0}` to vary")]
     UnknownInstance(String),
-    #[error("cannot open {path}: {source}")]
-    Open {
-        path: PathBuf,
-        #[source]
-        source: ImportError,
-    },
     #[error("cannot build a pool of {threads} threads: {message}")]
     Pool { threads: usize, message: String },
     #[error("run with {variable} = {value}: {source}")]
@@ -86,42 +79,6 @@ pub enum SweepError {
     },
 }
 
-/// The experiment's FMU archives, each unpacked once and shared by every run.
-pub struct Opened {
-    fmus: Vec<(PathBuf, Fmu)>,
-}
-
-impl Opened {
-    /// Opens every FMU the experiment names.
-    pub fn open(experiment: &Experiment) -> Result<Self, SweepError> {
-        let mut fmus: Vec<(PathBuf, Fmu)> = Vec::new();
-        for spec in &experiment.fmus {
-            if fmus.iter().any(|(path, _)| *path == spec.path) {
-                continue;
-            }
-            let fmu = Fmu::open(&spec.path).map_err(|source| SweepError::Open {
-                path: spec.path.clone(),
-                source,
-            })?;
-            fmus.push((spec.path.clone(), fmu));
-        }
-        Ok(Self { fmus })
-    }
-
-    /// A fresh instance of the FMU of `spec`, owned by the calling thread.
-    pub fn instantiate(&self, spec: &FmuSpec) -> Result<Box<dyn Participant>, String> {
-        let (_, fmu) = self
-            .fmus
-            .iter()
-            .find(|(path, _)| *path == spec.path)
-            .ok_or_else(|| format!("{} was not opened", spec.path.display()))?;
-        let instance = fmu
-            .instantiate(&spec.name, &InstanceOptions::default())
-            .map_err(|e| e.to_string())?;
-        Ok(Box::new(instance))
-    }
-}
-
 /// Runs `experiment` once per value of `variation` on `threads` threads and reduces the output
 /// `observed` (`plant.zs_ddot`) of each run. The experiment's own output file is not written.
 pub fn sweep(
@@ -130,10 +87,10 @@ pub fn sweep(
     observed: &str,
     threads: usize,
 ) -> Result<SweepReport, SweepError> {
-    if !experiment.fmus.iter().any(|f| f.name == variation.instance) {
+    if experiment.participant(&variation.instance).is_none() {
         return Err(SweepError::UnknownInstance(variation.instance.clone()));
     }
-    let opened = Opened::open(experiment)?;
+    let loader = Loader::default();
     let threads = threads.max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -147,7 +104,7 @@ pub fn sweep(
         variation
             .values
             .par_iter()
-            .map(|&value| run_one(experiment, &opened, variation, value, observed))
+            .map(|&value| run_one(experiment, &loader, variation, value, observed))
             .collect::<Result<Vec<_>, _>>()
     })?;
     Ok(SweepReport {
@@ -160,14 +117,14 @@ pub fn sweep(
 /// One run, start to end on the calling thread.
 fn run_one(
     experiment: &Experiment,
-    opened: &Opened,
+    loader: &Loader,
     variation: &Variation,
     value: f64,
     observed: &str,
 ) -> Result<RunSummary, SweepError> {
     let variant = with_start_value(experiment, variation, value);
     let assembled = variant
-        .assemble(|spec| opened.instantiate(spec))
+        .assemble(&Environment::new(loader))
         .map_err(|source| SweepError::Assemble {
             variable: variation.variable.clone(),
             value,
@@ -188,18 +145,8 @@ fn run_one(
 /// The experiment with `instance.variable = value` as a start value (replacing the file's).
 pub fn with_start_value(experiment: &Experiment, variation: &Variation, value: f64) -> Experiment {
     let mut variant = experiment.clone();
-    for fmu in variant
-        .fmus
-        .iter_mut()
-        .filter(|f| f.name == variation.instance)
-    {
-        fmu.start
-            .retain(|(name, _)| name.value != variation.variable);
-        let name = Located {
-            value: variation.variable.clone(),
-            line: fmu.line,
-        };
-        fmu.start.push((name, StartValue::Real(value)));
+    if let Some(entry) = variant.participant_mut(&variation.instance) {
+        entry.set_start(&variation.variable, StartValue::Real(value));
     }
     variant
 }

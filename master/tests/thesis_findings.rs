@@ -4,7 +4,7 @@
 
 mod thesis_support;
 
-use engine::experiment::{Located, StartValue};
+use engine::experiment::StartValue;
 use master::cli::thesis::{RunResult, columns, experiment, run_all, run_def, run_experiment};
 use master::metrics::{RunMetrics, Trace};
 
@@ -77,22 +77,16 @@ fn at_0_01_m_without_tire_damping_linear_and_nonlinear_are_identical() {
     let fmus = thesis_support::fmus();
     let trace = |linear: bool, bt: Option<f64>| {
         let mut e = experiment(run_def("thesis_4_3_passive_nonlinear_0_01").unwrap()).unwrap();
-        let plant = e.fmus.iter_mut().find(|f| f.name == "plant").unwrap();
+        let plant = e.participant_mut("plant").unwrap();
         for (name, value) in &mut plant.start {
             if name.value == "tire_liftoff" || name.value == "spring_lift" {
                 *value = StartValue::Boolean(!linear);
             }
         }
         if let Some(bt) = bt {
-            plant.start.push((
-                Located {
-                    value: "bt".to_owned(),
-                    line: 0,
-                },
-                StartValue::Real(bt),
-            ));
+            plant.set_start("bt", StartValue::Real(bt));
         }
-        run_experiment(&e, fmus, None).unwrap()
+        run_experiment(&e, &fmus.loader(), None).unwrap()
     };
     let largest_difference = |a: &Trace, b: &Trace| {
         let (x, y) = (

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use cross_tool_tests::fmus;
 use engine::algorithm;
-use engine::experiment::Experiment;
+use engine::experiment::{Environment, Experiment};
 use engine::importer::{Fmu, InstanceOptions};
 use engine::participant::Participant;
 use engine::results::CsvWriter;
@@ -71,15 +71,15 @@ fn single_run(experiment: &Experiment, kb: f64) -> (f64, f64, usize) {
         values: vec![kb],
     };
     variant = master::sweep::with_start_value(&variant, &variation, kb);
-    let assembled = variant
-        .assemble(|spec| {
-            let fmu = Fmu::open(&spec.path).map_err(|e| e.to_string())?;
-            let instance = fmu
-                .instantiate(&spec.name, &InstanceOptions::default())
-                .map_err(|e| e.to_string())?;
-            Ok(Box::new(instance) as Box<dyn Participant>)
-        })
-        .unwrap();
+    // Each FMU opened here, not through the sweep's loader.
+    let open = |name: &str, path: &Path| {
+        let fmu = Fmu::open(path).map_err(|e| e.to_string())?;
+        let instance = fmu
+            .instantiate(name, &InstanceOptions::default())
+            .map_err(|e| e.to_string())?;
+        Ok(Box::new(instance) as Box<dyn Participant>)
+    };
+    let assembled = variant.assemble(&Environment::new(&open)).unwrap();
     let (mut system, settings) = (assembled.system, assembled.settings);
     let mut writer = CsvWriter::new(Vec::new(), "memory".into(), vec!["plant.zs_ddot".into()], 1);
     algorithm::run(&mut system, &settings, &mut [&mut writer]).unwrap();

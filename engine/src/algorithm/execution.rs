@@ -1,22 +1,35 @@
-//! The master loop: at each communication point t_n = start + n*h, execute the plan's exchanges,
+//! The master loop: at each communication point t_n of the grid, execute the plan's exchanges,
 //! show the values to the observers, then step every participant due at t_n.
 //!
-//! Time is computed from the step index, never accumulated, so no drift builds up over millions
-//! of steps. A participant with multiple m is due at n = 0, m, 2m, ... (and at the last point),
-//! takes steps of m*h (the last one shortened to end at the stop time), and is neither read nor
-//! written in between: its inputs and outputs are held.
+//! The first point is special: each participant is initialised just before its outputs are
+//! first read, so the inputs the schedule sets before that are its initial inputs (an FMU takes
+//! them in initialization mode, and starts from them, as `fmpy simulate` does with its input
+//! file). A participant with multiple m is due at n = 0, m, 2m, ... (and at the last point),
+//! takes steps of m*h (the last one cut at the stop time), and is neither read nor written in
+//! between: its inputs and outputs are held.
 
-use crate::participant::{ParticipantError, StepOutcome};
+use crate::pacer::Pace;
+use crate::participant::StepOutcome;
 use crate::system::System;
 
+use super::grid::Grid;
 use super::observer::{Observer, RunInfo, Wanted};
-use super::plan::Plan;
+use super::plan::{Plan, Recorded};
+use super::values::Values;
 use super::{Method, RunError, Settings, Summary};
 use super::{rollback, schedule};
 
 /// Checks the settings and compiles the transfer plan (this is where an algebraic loop shows).
 pub fn prepare(system: &System, settings: &Settings) -> Result<Plan, RunError> {
-    steps_of(settings)?;
+    prepare_for(system, settings, &Recorded::Outputs)
+}
+
+fn prepare_for(
+    system: &System,
+    settings: &Settings,
+    recorded: &Recorded,
+) -> Result<Plan, RunError> {
+    grid_of(settings)?;
     if let Some(m) = settings.multiples.iter().find(|&&m| m == 0) {
         return Err(RunError::Settings(format!(
             "a step multiple of {m} is not allowed"
@@ -45,49 +58,23 @@ pub fn prepare(system: &System, settings: &Settings) -> Result<Plan, RunError> {
         Method::GaussSeidel => schedule::gauss_seidel(system)?,
         Method::Jacobi => schedule::jacobi(system),
     };
-    Ok(Plan::compile(system, &exchanges, None))
+    Ok(Plan::compile(system, &exchanges, recorded))
 }
 
-/// The outputs a run must read: every connected one, and those the observers want (`None`:
-/// all, when an observer wants everything).
-fn needed_outputs(
-    system: &System,
-    observers: &[&mut dyn Observer],
-) -> Option<std::collections::HashSet<crate::system::PortId>> {
-    let mut needed: std::collections::HashSet<_> =
-        system.connections().iter().map(|c| c.from).collect();
+fn grid_of(settings: &Settings) -> Result<Grid, RunError> {
+    Grid::new(settings.start, settings.stop, settings.step)
+}
+
+/// The ports the observers record: every output when one of them wants everything.
+fn recorded(system: &System, observers: &[&mut dyn Observer]) -> Recorded {
+    let mut ports = std::collections::HashSet::new();
     for observer in observers {
         match observer.wants() {
-            Wanted::Everything => return None,
-            Wanted::Only(names) => needed.extend(names.iter().filter_map(|n| system.find(n).ok())),
+            Wanted::Everything => return Recorded::Outputs,
+            Wanted::Only(names) => ports.extend(names.iter().filter_map(|n| system.find(n).ok())),
         }
     }
-    Some(needed)
-}
-
-/// Number of base steps between start and stop.
-fn steps_of(settings: &Settings) -> Result<u64, RunError> {
-    let Settings {
-        start, stop, step, ..
-    } = *settings;
-    if !(step.is_finite() && step > 0.0) {
-        return Err(RunError::Settings(format!(
-            "the step must be positive, not {step} s"
-        )));
-    }
-    if !(start.is_finite() && stop.is_finite() && stop >= start) {
-        return Err(RunError::Settings(format!(
-            "the stop time {stop} s must not be before the start time {start} s"
-        )));
-    }
-    let span = stop - start;
-    let steps = (span / step).round();
-    if (steps * step - span).abs() > 1e-9 * span.max(step) || steps > 9.0e15 {
-        return Err(RunError::Settings(format!(
-            "{span} s from start to stop is not a whole number of {step} s steps"
-        )));
-    }
-    Ok(steps as u64)
+    Recorded::Only(ports)
 }
 
 /// Initialises the participants, runs from start to stop, terminates them. Observers are
@@ -97,37 +84,58 @@ pub fn run(
     settings: &Settings,
     observers: &mut [&mut dyn Observer],
 ) -> Result<Summary, RunError> {
-    let mut plan = prepare(system, settings)?;
-    if let Some(needed) = needed_outputs(system, observers) {
-        let exchanges = match settings.method {
-            Method::GaussSeidel => schedule::gauss_seidel(system)?,
-            Method::Jacobi => schedule::jacobi(system),
-        };
-        plan = Plan::compile(system, &exchanges, Some(&needed));
-    }
-    let steps = steps_of(settings)?;
-    let outcome = initialize(system, settings).and_then(|()| {
+    execute(system, settings, observers, None)
+}
+
+/// [`run`], each communication point held back until its wall-clock deadline.
+pub fn run_paced(
+    system: &mut System,
+    settings: &Settings,
+    observers: &mut [&mut dyn Observer],
+    pacer: &mut dyn Pace,
+) -> Result<Summary, RunError> {
+    execute(system, settings, observers, Some(pacer))
+}
+
+fn execute(
+    system: &mut System,
+    settings: &Settings,
+    observers: &mut [&mut dyn Observer],
+    pacer: Option<&mut dyn Pace>,
+) -> Result<Summary, RunError> {
+    let mut plan = prepare_for(system, settings, &recorded(system, observers))?;
+    let grid = grid_of(settings)?;
+    let mut run = Run {
+        grid,
+        multiples: (0..system.participants().len())
+            .map(|i| settings.multiples.get(i).copied().unwrap_or(1))
+            .collect(),
+        rollback: settings.rollback,
+        values: plan.layout.values(),
+        pacer,
+    };
+    let outcome = run.start(system, &mut plan, observers).and_then(|()| {
         let info = RunInfo {
-            start: settings.start,
-            stop: settings.stop,
-            step: settings.step,
-            steps,
+            start: grid.start,
+            stop: grid.stop,
+            step: grid.step,
+            steps: grid.steps,
         };
         for observer in observers.iter_mut() {
             observer
                 .started(&plan.layout, &info)
                 .map_err(|source| RunError::Observer {
-                    time: settings.start,
+                    time: grid.start,
                     source,
                 })?;
         }
-        march(system, settings, steps, &mut plan, observers)
+        run.march(system, &mut plan, observers)
     });
     let finished = finish(observers);
     let last_time = match &outcome {
         Ok(summary) => summary.end_time,
         Err(RunError::Participant { time, .. } | RunError::Observer { time, .. }) => *time,
-        Err(_) => settings.start,
+        Err(_) => grid.start,
     };
     let terminated = terminate(system, last_time);
     let summary = outcome?;
@@ -139,83 +147,148 @@ pub fn run(
     Ok(summary)
 }
 
-fn initialize(system: &mut System, settings: &Settings) -> Result<(), RunError> {
-    for p in system.participants_mut() {
-        p.initialize(settings.start, Some(settings.stop))
-            .map_err(|source| participant_error(p.name(), "initialize", settings.start, source))?;
-    }
-    Ok(())
+/// The state of one run.
+struct Run<'p> {
+    grid: Grid,
+    /// Per participant: its step as a multiple of the base step.
+    multiples: Vec<u64>,
+    rollback: Option<u32>,
+    values: Values,
+    pacer: Option<&'p mut dyn Pace>,
 }
 
-fn march(
-    system: &mut System,
-    settings: &Settings,
-    steps: u64,
-    plan: &mut Plan,
-    observers: &mut [&mut dyn Observer],
-) -> Result<Summary, RunError> {
-    let multiples: Vec<u64> = (0..system.participants().len())
-        .map(|i| settings.multiples.get(i).copied().unwrap_or(1))
-        .collect();
-    let due = |participant: usize, n: u64| {
-        let m = multiples[participant];
-        m == 1 || n.is_multiple_of(m) || n == steps
-    };
-    let mut values = plan.layout.values();
-    let participants = system.participants_mut();
-    for n in 0..=steps {
-        let time = settings.start + n as f64 * settings.step;
+impl Run<'_> {
+    fn due(&self, participant: usize, n: u64) -> bool {
+        let m = self.multiples[participant];
+        m == 1 || n.is_multiple_of(m) || n == self.grid.steps
+    }
+
+    /// The exchanges of the first point, each participant initialised before its first read;
+    /// the ones nobody reads are initialised after.
+    fn start(
+        &mut self,
+        system: &mut System,
+        plan: &mut Plan,
+        observers: &[&mut dyn Observer],
+    ) -> Result<(), RunError> {
+        let start = self.grid.start;
+        let stop = Some(self.grid.stop);
+        let participants = system.participants_mut();
+        let mut initialized = vec![false; participants.len()];
+        if let Some(pacer) = self.pacer.as_deref_mut() {
+            pacer.begin(start);
+        }
+        let sampled = observers.iter().any(|o| o.samples(0));
         for stage in plan.stages.iter_mut() {
-            if !due(stage.participant, n) {
+            let p = &mut participants[stage.participant];
+            if stage.is_get() && !initialized[stage.participant] {
+                p.initialize(start, stop)
+                    .map_err(|e| RunError::participant(p.name(), "initialize", start, e))?;
+                initialized[stage.participant] = true;
+            }
+            if stage.record_only && !sampled {
+                continue;
+            }
+            stage
+                .execute(p.as_mut(), &mut self.values)
+                .map_err(|(call, e)| RunError::participant(p.name(), call, start, e))?;
+        }
+        for (p, done) in participants.iter_mut().zip(initialized) {
+            if !done {
+                p.initialize(start, stop)
+                    .map_err(|e| RunError::participant(p.name(), "initialize", start, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The exchanges of point `n` (n > 0) with the participants due.
+    fn exchange(
+        &mut self,
+        system: &mut System,
+        plan: &mut Plan,
+        n: u64,
+        sampled: bool,
+    ) -> Result<(), RunError> {
+        let time = self.grid.time(n);
+        let participants = system.participants_mut();
+        for stage in plan.stages.iter_mut() {
+            if !self.due(stage.participant, n) || (stage.record_only && !sampled) {
                 continue;
             }
             let p = &mut participants[stage.participant];
             stage
-                .execute(p.as_mut(), &mut values)
-                .map_err(|(call, source)| participant_error(p.name(), call, time, source))?;
+                .execute(p.as_mut(), &mut self.values)
+                .map_err(|(call, e)| RunError::participant(p.name(), call, time, e))?;
         }
-        for observer in observers.iter_mut() {
-            observer
-                .observed(n, time, &values)
-                .map_err(|source| RunError::Observer { time, source })?;
-        }
-        if n == steps {
-            break;
-        }
-        if let Some(halvings) = settings.rollback {
-            let length = settings.step;
-            let refused =
-                rollback::advance(participants, plan, &mut values, time, length, halvings)?;
-            if let Some(who) = refused {
-                return Ok(discarded(n, time, who));
+        Ok(())
+    }
+
+    fn march(
+        &mut self,
+        system: &mut System,
+        plan: &mut Plan,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<Summary, RunError> {
+        let steps = self.grid.steps;
+        for n in 0..=steps {
+            let time = self.grid.time(n);
+            if n > 0 {
+                if let Some(pacer) = self.pacer.as_deref_mut() {
+                    pacer.wait(time);
+                }
+                let sampled = observers.iter().any(|o| o.samples(n));
+                self.exchange(system, plan, n, sampled)?;
             }
-            continue;
+            for observer in observers.iter_mut() {
+                observer
+                    .observed(n, time, &self.values)
+                    .map_err(|source| RunError::Observer { time, source })?;
+            }
+            if n == steps {
+                break;
+            }
+            if let Some(who) = self.step(system, plan, n)? {
+                return Ok(Summary {
+                    last_step: n,
+                    end_time: time,
+                    discarded_by: Some(who),
+                });
+            }
+        }
+        Ok(Summary {
+            last_step: steps,
+            end_time: self.grid.stop,
+            discarded_by: None,
+        })
+    }
+
+    /// Steps every participant due at point `n`; returns the one that refused its step.
+    fn step(
+        &mut self,
+        system: &mut System,
+        plan: &mut Plan,
+        n: u64,
+    ) -> Result<Option<String>, RunError> {
+        let time = self.grid.time(n);
+        let participants = system.participants_mut();
+        if let Some(halvings) = self.rollback {
+            let length = self.grid.length(n, 1);
+            return rollback::advance(participants, plan, &mut self.values, time, length, halvings);
         }
         for (i, p) in participants.iter_mut().enumerate() {
-            if !due(i, n) {
+            if !self.due(i, n) {
                 continue;
             }
-            let length = multiples[i].min(steps - n) as f64 * settings.step;
+            let length = self.grid.length(n, self.multiples[i]);
             let outcome = p
                 .do_step(time, length)
-                .map_err(|source| participant_error(p.name(), "do_step", time, source))?;
+                .map_err(|source| RunError::participant(p.name(), "do_step", time, source))?;
             if outcome == StepOutcome::Discarded {
-                return Ok(discarded(n, time, p.name().to_owned()));
+                return Ok(Some(p.name().to_owned()));
             }
         }
-    }
-    Ok(Summary {
-        last_step: steps,
-        end_time: settings.stop,
-        discarded_by: None,
-    })
-}
-
-fn discarded(last_step: u64, end_time: f64, by: String) -> Summary {
-    Summary {
-        last_step,
-        end_time,
-        discarded_by: Some(by),
+        Ok(None)
     }
 }
 
@@ -236,24 +309,10 @@ fn terminate(system: &mut System, time: f64) -> Result<(), RunError> {
     for p in system.participants_mut() {
         let result = p
             .terminate()
-            .map_err(|source| participant_error(p.name(), "terminate", time, source));
+            .map_err(|source| RunError::participant(p.name(), "terminate", time, source));
         if first.is_ok() {
             first = result;
         }
     }
     first
-}
-
-pub(super) fn participant_error(
-    participant: &str,
-    call: &'static str,
-    time: f64,
-    source: ParticipantError,
-) -> RunError {
-    RunError::Participant {
-        participant: participant.to_owned(),
-        call,
-        time,
-        source: Box::new(source),
-    }
 }

@@ -7,6 +7,7 @@
 //! (`plan`); results leave through observers (`observer`), never from inside the loop's logic.
 
 pub mod execution;
+pub mod grid;
 pub mod observer;
 pub mod plan;
 mod rollback;
@@ -17,8 +18,10 @@ use thiserror::Error;
 
 use crate::participant::ParticipantError;
 
-pub use execution::{prepare, run};
+pub use execution::{prepare, run, run_paced};
+pub use grid::Grid;
 pub use observer::{Observer, ObserverError, RunInfo, Wanted};
+pub use plan::Recorded;
 pub use schedule::AlgebraicLoop;
 pub use values::{Column, Layout, Values};
 
@@ -38,7 +41,8 @@ pub struct Settings {
     pub method: Method,
     /// Start time in s.
     pub start: f64,
-    /// Stop time in s; `stop - start` must be a whole number of base steps.
+    /// Stop time in s; if `stop - start` is not a whole number of base steps, the last step is
+    /// shortened to end there.
     pub stop: f64,
     /// Base communication step in s.
     pub step: f64,
@@ -96,4 +100,21 @@ pub enum RunError {
         #[source]
         source: ObserverError,
     },
+}
+
+impl RunError {
+    /// A participant's call failed at `time`.
+    pub fn participant(
+        participant: &str,
+        call: &'static str,
+        time: f64,
+        source: ParticipantError,
+    ) -> Self {
+        Self::Participant {
+            participant: participant.to_owned(),
+            call,
+            time,
+            source: Box::new(source),
+        }
+    }
 }

@@ -55,6 +55,12 @@ pub trait Observer {
         Ok(())
     }
 
+    /// Whether it looks at the values of point `step`: outputs read only for observers are not
+    /// read at points none of them samples (their values in `observed` are then stale).
+    fn samples(&self, _step: u64) -> bool {
+        true
+    }
+
     /// Called at communication point `step` (time = start + step * h), after all values of that
     /// point are exchanged and before any participant steps on.
     fn observed(&mut self, step: u64, time: f64, values: &Values) -> Result<(), ObserverError>;

@@ -8,7 +8,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use crate::participant::{Participant, ParticipantError, PortType};
+use crate::participant::{Direction, Participant, ParticipantError, PortType};
 use crate::system::{PortId, System};
 
 use super::schedule::Exchange;
@@ -61,6 +61,9 @@ enum Batches {
 #[derive(Debug, Clone)]
 pub struct Stage {
     pub participant: usize,
+    /// Reads only what observers record (nothing is connected to it): skipped at points no
+    /// observer looks at.
+    pub record_only: bool,
     batches: Batches,
 }
 
@@ -71,49 +74,65 @@ pub struct Plan {
     pub layout: Layout,
 }
 
+/// The ports observers read besides the connected outputs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Recorded {
+    /// Every output of every participant.
+    Outputs,
+    /// These ports: outputs, or parameters and inputs read after every exchange of a point.
+    Only(HashSet<PortId>),
+}
+
 impl Plan {
     /// Compiles `exchanges`; every output must be read by exactly one `Get` (as the schedules
-    /// guarantee), so every output has a slot. With `needed`, only those outputs are read (they
-    /// must include every connected one); the others get no slot and no column.
-    pub fn compile(
-        system: &System,
-        exchanges: &[Exchange],
-        needed: Option<&HashSet<PortId>>,
-    ) -> Self {
+    /// guarantee). Connected outputs are always read; the others only if `recorded` names them,
+    /// in stages of their own that run only at points an observer looks at. Recorded ports that
+    /// are not outputs are read in one last stage per participant. String ports are never read.
+    pub fn compile(system: &System, exchanges: &[Exchange], recorded: &Recorded) -> Self {
+        let connected: HashSet<PortId> = system.connections().iter().map(|c| c.from).collect();
+        let wanted = |id: PortId| match recorded {
+            Recorded::Outputs => true,
+            Recorded::Only(ports) => ports.contains(&id),
+        };
         let mut slots: HashMap<PortId, (PortType, usize)> = HashMap::new();
         let mut counts = [0usize; 3];
-        let mut stages: Vec<Stage> = exchanges
-            .iter()
-            .map(|exchange| match exchange {
+        let mut stages = Vec::new();
+        for exchange in exchanges {
+            match exchange {
                 Exchange::Get { participant, ports } => {
-                    let wanted: Vec<usize> = ports
-                        .iter()
-                        .copied()
-                        .filter(|&port| {
-                            needed.is_none_or(|n| {
-                                n.contains(&PortId {
-                                    participant: *participant,
-                                    port,
-                                })
-                            })
-                        })
-                        .collect();
-                    compile_get(system, *participant, &wanted, &mut slots, &mut counts)
+                    let ids = ports.iter().map(|&port| PortId {
+                        participant: *participant,
+                        port,
+                    });
+                    let (always, record): (Vec<PortId>, Vec<PortId>) =
+                        ids.partition(|id| connected.contains(id));
+                    let record: Vec<PortId> = record.into_iter().filter(|&id| wanted(id)).collect();
+                    stages.push(compile_get(system, &always, false, &mut slots, &mut counts));
+                    stages.push(compile_get(system, &record, true, &mut slots, &mut counts));
                 }
-                Exchange::Set { participant, .. } => Stage {
+                Exchange::Set { participant, .. } => stages.push(Stage {
                     participant: *participant,
+                    record_only: false,
                     batches: Batches::Set {
                         real: SetBatch::default(),
                         integer: SetBatch::default(),
                         boolean: SetBatch::default(),
                     },
-                },
-            })
-            .collect();
-        for (stage, exchange) in stages.iter_mut().zip(exchanges) {
-            if let Exchange::Set { participant, ports } = exchange {
-                fill_set(system, *participant, ports, &slots, stage);
+                }),
             }
+        }
+        let mut s = 0;
+        for exchange in exchanges {
+            match exchange {
+                Exchange::Get { .. } => s += 2,
+                Exchange::Set { participant, ports } => {
+                    fill_set(system, *participant, ports, &slots, &mut stages[s]);
+                    s += 1;
+                }
+            }
+        }
+        if let Recorded::Only(ports) = recorded {
+            stages.extend(record_non_outputs(system, ports, &mut slots, &mut counts));
         }
         // A stage that moves nothing (an input left unconnected, an output nobody needs) would
         // still cost a call per point.
@@ -123,21 +142,56 @@ impl Plan {
     }
 }
 
-fn kind_index(kind: PortType) -> usize {
+/// One last read per participant of the recorded ports that are no outputs (parameters,
+/// inputs), after every value of the point is set.
+fn record_non_outputs(
+    system: &System,
+    ports: &HashSet<PortId>,
+    slots: &mut HashMap<PortId, (PortType, usize)>,
+    counts: &mut [usize; 3],
+) -> Vec<Stage> {
+    let mut others: Vec<PortId> = ports
+        .iter()
+        .copied()
+        .filter(|&id| {
+            system
+                .port(id)
+                .is_some_and(|p| p.direction != Direction::Output)
+        })
+        .collect();
+    others.sort_unstable();
+    let mut stages = Vec::new();
+    for participant in 0..system.participants().len() {
+        let mine: Vec<PortId> = others
+            .iter()
+            .copied()
+            .filter(|id| id.participant == participant)
+            .collect();
+        stages.push(compile_get(system, &mine, true, slots, counts));
+    }
+    stages
+}
+
+/// The value array of a type in [`Values`]; Strings have none.
+fn kind_index(kind: PortType) -> Option<usize> {
     match kind {
-        PortType::Real => 0,
-        PortType::Integer => 1,
-        PortType::Boolean => 2,
+        PortType::Real => Some(0),
+        PortType::Integer => Some(1),
+        PortType::Boolean => Some(2),
+        PortType::String => None,
     }
 }
 
+/// A read of `ports`, all of one participant (the stage's participant is the first's; an empty
+/// stage is dropped later).
 fn compile_get(
     system: &System,
-    participant: usize,
-    ports: &[usize],
+    ports: &[PortId],
+    record_only: bool,
     slots: &mut HashMap<PortId, (PortType, usize)>,
     counts: &mut [usize; 3],
 ) -> Stage {
+    let participant = ports.first().map_or(0, |id| id.participant);
     let mut batches = [
         GetBatch::default(),
         GetBatch::default(),
@@ -146,12 +200,13 @@ fn compile_get(
     for (k, batch) in batches.iter_mut().enumerate() {
         batch.start = counts[k];
     }
-    for &port in ports {
-        let id = PortId { participant, port };
+    for &id in ports {
         let Some(desc) = system.port(id) else {
             continue;
         };
-        let k = kind_index(desc.kind);
+        let Some(k) = kind_index(desc.kind) else {
+            continue;
+        };
         batches[k].refs.push(desc.reference);
         slots.insert(id, (desc.kind, counts[k]));
         counts[k] += 1;
@@ -159,6 +214,7 @@ fn compile_get(
     let [real, integer, boolean] = batches;
     Stage {
         participant,
+        record_only,
         batches: Batches::Get {
             real,
             integer,
@@ -195,13 +251,17 @@ fn fill_set(
             PortType::Real => real.push(desc.reference, slot),
             PortType::Integer => integer.push(desc.reference, slot),
             PortType::Boolean => boolean.push(desc.reference, slot),
+            // Refused by `System::connect`.
+            PortType::String => {}
         }
     }
 }
 
+/// Every port with a slot, in participant then port order.
 fn layout(system: &System, slots: &HashMap<PortId, (PortType, usize)>) -> Layout {
-    let columns = system
-        .outputs()
+    let mut ids: Vec<PortId> = slots.keys().copied().collect();
+    ids.sort_unstable();
+    let columns = ids
         .into_iter()
         .filter_map(|id| {
             let &(kind, slot) = slots.get(&id)?;
@@ -217,6 +277,11 @@ fn layout(system: &System, slots: &HashMap<PortId, (PortType, usize)>) -> Layout
 }
 
 impl Stage {
+    /// Whether the stage reads outputs (rather than setting inputs).
+    pub fn is_get(&self) -> bool {
+        matches!(self.batches, Batches::Get { .. })
+    }
+
     fn is_empty(&self) -> bool {
         match &self.batches {
             Batches::Get {

@@ -10,7 +10,6 @@
 use crate::participant::{Participant, Snapshot, StepOutcome};
 
 use super::RunError;
-use super::execution::participant_error;
 use super::plan::Plan;
 use super::values::Values;
 
@@ -52,7 +51,7 @@ fn exchange(
         let p = &mut participants[stage.participant];
         stage
             .execute(p.as_mut(), values)
-            .map_err(|(call, source)| participant_error(p.name(), call, time, source))?;
+            .map_err(|(call, source)| RunError::participant(p.name(), call, time, source))?;
     }
     Ok(())
 }
@@ -65,7 +64,7 @@ fn step_all(
     for p in participants.iter_mut() {
         let outcome = p
             .do_step(time, length)
-            .map_err(|source| participant_error(p.name(), "do_step", time, source))?;
+            .map_err(|source| RunError::participant(p.name(), "do_step", time, source))?;
         if outcome == StepOutcome::Discarded {
             return Ok(Some(p.name().to_owned()));
         }
@@ -81,7 +80,7 @@ fn save_all(
         .iter_mut()
         .map(|p| {
             p.save_state()
-                .map_err(|source| participant_error(p.name(), "save_state", time, source))
+                .map_err(|source| RunError::participant(p.name(), "save_state", time, source))
         })
         .collect()
 }
@@ -93,7 +92,7 @@ fn restore_all(
 ) -> Result<(), RunError> {
     for (p, snapshot) in participants.iter_mut().zip(snapshots) {
         p.restore_state(snapshot)
-            .map_err(|source| participant_error(p.name(), "restore_state", time, source))?;
+            .map_err(|source| RunError::participant(p.name(), "restore_state", time, source))?;
     }
     Ok(())
 }

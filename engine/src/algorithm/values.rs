@@ -1,6 +1,7 @@
 //! The master's copy of every output, read once per communication point and shared by the
 //! transfers and the observers, so recording costs no extra call into a participant.
 
+use super::observer::ObserverError;
 use crate::participant::PortType;
 use crate::system::PortId;
 
@@ -36,6 +37,21 @@ impl Layout {
 
     pub fn find_id(&self, id: PortId) -> Option<&Column> {
         self.columns.iter().find(|c| c.id == id)
+    }
+
+    /// The columns of `names` in that order, or every column if `names` is empty.
+    pub fn select(&self, names: &[String]) -> Result<Vec<Column>, ObserverError> {
+        if names.is_empty() {
+            return Ok(self.columns.clone());
+        }
+        names
+            .iter()
+            .map(|name| {
+                self.find(name).cloned().ok_or_else(|| {
+                    ObserverError::Other(format!("cannot record `{name}`: no such output"))
+                })
+            })
+            .collect()
     }
 
     /// A zeroed `Values` of the right sizes.

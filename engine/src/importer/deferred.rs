@@ -28,6 +28,8 @@ impl DeferredInputs {
                 PortType::Real => &mut deferred.input_real,
                 PortType::Integer => &mut deferred.input_integer,
                 PortType::Boolean => &mut deferred.input_boolean,
+                // Strings are set at once: FMUs take String parameters, rarely String inputs.
+                PortType::String => continue,
             };
             list.push(port.reference);
         }

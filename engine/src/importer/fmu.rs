@@ -209,6 +209,7 @@ impl Fmu {
             guid: self.description.guid.clone(),
             resource_uri: file_uri(&resources),
             ports: self.ports(),
+            enumerations: ports::enumerations(&self.description),
             known: ports::known_references(&self.description),
             keep_alive: self.unpacked.clone(),
             slot,

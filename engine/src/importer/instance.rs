@@ -19,7 +19,9 @@ use super::foreign_box::ForeignBox;
 use super::library::Fmi2Library;
 use super::logger::{LogEnvironment, MessageSink, StderrSink, logger_callback};
 use super::process_slot::ProcessSlot;
-use crate::participant::{Participant, ParticipantError, Port, PortType, Snapshot, StepOutcome};
+use crate::participant::{
+    EnumerationItem, Participant, ParticipantError, Port, PortType, Snapshot, StepOutcome,
+};
 
 /// How to instantiate.
 #[derive(Clone)]
@@ -112,6 +114,8 @@ pub struct InstanceSpec {
     pub guid: String,
     pub resource_uri: String,
     pub ports: Vec<Port>,
+    /// Per port: the items of its enumeration type, if any.
+    pub enumerations: Vec<Option<Arc<[EnumerationItem]>>>,
     pub known: KnownReferences,
     /// Kept alive as long as the instance: the unpacked folder holding library and resources.
     pub keep_alive: Arc<dyn Any + Send + Sync>,
@@ -145,6 +149,7 @@ pub struct FmuInstance {
     deferred: DeferredInputs,
     booleans: Vec<fmi2Boolean>,
     ports: Vec<Port>,
+    enumerations: Vec<Option<Arc<[EnumerationItem]>>>,
     known: KnownReferences,
     fmu_name: String,
     api: Fmi2Library,
@@ -237,6 +242,7 @@ impl FmuInstance {
             deferred: DeferredInputs::new(&spec.ports),
             booleans: Vec::new(),
             ports: spec.ports,
+            enumerations: spec.enumerations,
             known: spec.known,
             fmu_name: spec.fmu_name,
             api,
@@ -280,22 +286,6 @@ impl FmuInstance {
         self.time
     }
 
-    /// Sets String variables (start values; rare, so this one may allocate).
-    pub fn set_string(&mut self, refs: &[u32], values: &[&str]) -> Result<(), ParticipantError> {
-        self.ready("fmi2SetString", refs, values.len(), ValueKind::String)?;
-        let owned = values
-            .iter()
-            .map(|v| CString::new(*v).map_err(|_| self.other(format!("{v:?} contains a NUL"))))
-            .collect::<Result<Vec<_>, _>>()?;
-        let pointers: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
-        // SAFETY: `refs` and `pointers` have the same length (checked by `ready`); the strings
-        // live until after the call; the component is alive and usable.
-        let status = unsafe {
-            (self.api.set_string)(self.component, refs.as_ptr(), refs.len(), pointers.as_ptr())
-        };
-        self.check(status, "fmi2SetString")
-    }
-
     /// fmi2Reset: back to the state right after fmi2Instantiate (allowed after fmi2Error).
     pub fn reset(&mut self) -> Result<(), ParticipantError> {
         self.guard("fmi2Reset", true)?;
@@ -336,7 +326,7 @@ impl FmuInstance {
         let index = kind as usize;
         match refs.iter().find(|r| !self.known.contains(index, **r)) {
             None => Ok(()),
-            Some(&reference) => Err(self.unknown_reference(call, kind, reference)),
+            Some(&reference) => Err(self.unknown_reference(kind, reference)),
         }
     }
 
@@ -348,20 +338,11 @@ impl FmuInstance {
     }
 
     #[cold]
-    fn unknown_reference(
-        &self,
-        call: &'static str,
-        kind: ValueKind,
-        reference: u32,
-    ) -> ParticipantError {
-        let participant = self.log.instance().to_owned();
-        match kind.port_type() {
-            Some(kind) => ParticipantError::UnknownReference {
-                participant,
-                kind,
-                reference,
-            },
-            None => self.other(format!("{call}: unknown String reference {reference}")),
+    fn unknown_reference(&self, kind: ValueKind, reference: u32) -> ParticipantError {
+        ParticipantError::UnknownReference {
+            participant: self.log.instance().to_owned(),
+            kind: kind.port_type(),
+            reference,
         }
     }
 
@@ -454,12 +435,12 @@ enum ValueKind {
 }
 
 impl ValueKind {
-    fn port_type(self) -> Option<PortType> {
+    fn port_type(self) -> PortType {
         match self {
-            Self::Real => Some(PortType::Real),
-            Self::Integer => Some(PortType::Integer),
-            Self::Boolean => Some(PortType::Boolean),
-            Self::String => None,
+            Self::Real => PortType::Real,
+            Self::Integer => PortType::Integer,
+            Self::Boolean => PortType::Boolean,
+            Self::String => PortType::String,
         }
     }
 }
@@ -471,6 +452,26 @@ impl Participant for FmuInstance {
 
     fn ports(&self) -> &[Port] {
         &self.ports
+    }
+
+    fn enumeration(&self, port: usize) -> Option<&[EnumerationItem]> {
+        self.enumerations.get(port)?.as_deref()
+    }
+
+    /// Sets String variables (start values; rare, so this one may allocate).
+    fn set_string(&mut self, refs: &[u32], values: &[&str]) -> Result<(), ParticipantError> {
+        self.ready("fmi2SetString", refs, values.len(), ValueKind::String)?;
+        let owned = values
+            .iter()
+            .map(|v| CString::new(*v).map_err(|_| self.other(format!("{v:?} contains a NUL"))))
+            .collect::<Result<Vec<_>, _>>()?;
+        let pointers: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
+        // SAFETY: `refs` and `pointers` have the same length (checked by `ready`); the strings
+        // live until after the call; the component is alive and usable.
+        let status = unsafe {
+            (self.api.set_string)(self.component, refs.as_ptr(), refs.len(), pointers.as_ptr())
+        };
+        self.check(status, "fmi2SetString")
     }
 
     fn initialize(

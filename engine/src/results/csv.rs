@@ -116,6 +116,8 @@ impl<W: Write> CsvFile<W> {
                     1
                 }
                 PortType::Integer => put(at, self.integers.format(integers[cell.slot]).as_bytes()),
+                // No String port has a slot (see `algorithm::plan`).
+                PortType::String => 0,
             };
         }
         self.block[len] = b'\n';

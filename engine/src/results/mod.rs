@@ -13,15 +13,20 @@ use std::fs::File;
 use std::io::Write;
 use std::path::Path;
 
-use crate::algorithm::{Column, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
+use crate::algorithm::{Layout, Observer, ObserverError, RunInfo, Values, Wanted};
 use csv::{Cell, CsvFile};
 
-/// A CSV writer of selected outputs every `interval` base steps.
+/// A CSV writer of selected outputs every `interval` base steps, and at the last point.
 pub struct CsvWriter<W: Write> {
     out: CsvFile<W>,
     /// Requested `instance.variable` names; empty means every output.
     selection: Vec<String>,
     interval: u64,
+    /// The index of the last point, known once the run starts.
+    last: u64,
+    /// Header names without the instance (`zs`, not `plant.zs`), for runs of one FMU.
+    plain_names: bool,
+    rows: u64,
     /// What is written to, for error messages.
     target: String,
 }
@@ -53,8 +58,22 @@ impl<W: Write> CsvWriter<W> {
             out: CsvFile::new(writer),
             selection,
             interval: interval.max(1),
+            last: 0,
+            plain_names: false,
+            rows: 0,
             target,
         }
+    }
+
+    /// Names the columns by variable alone, as fmpy does for one FMU.
+    pub fn with_plain_names(mut self) -> Self {
+        self.plain_names = true;
+        self
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
     }
 
     /// The underlying writer, flushed.
@@ -72,20 +91,6 @@ impl<W: Write> CsvWriter<W> {
             source,
         }
     }
-
-    fn select(&self, layout: &Layout) -> Result<Vec<Column>, ObserverError> {
-        if self.selection.is_empty() {
-            return Ok(layout.columns.clone());
-        }
-        self.selection
-            .iter()
-            .map(|name| {
-                layout.find(name).cloned().ok_or_else(|| {
-                    ObserverError::Other(format!("cannot record `{name}`: no such output"))
-                })
-            })
-            .collect()
-    }
 }
 
 impl<W: Write> Observer for CsvWriter<W> {
@@ -97,23 +102,34 @@ impl<W: Write> Observer for CsvWriter<W> {
         }
     }
 
-    fn started(&mut self, layout: &Layout, _info: &RunInfo) -> Result<(), ObserverError> {
-        let selected = self.select(layout)?;
+    fn started(&mut self, layout: &Layout, info: &RunInfo) -> Result<(), ObserverError> {
+        self.last = info.steps;
+        let selected = layout.select(&self.selection)?;
+        let plain = self.plain_names;
         let columns = selected.iter().map(|column| {
             let cell = Cell {
                 kind: column.kind,
                 slot: column.slot,
             };
-            (column.name.as_str(), cell)
+            let name = match column.name.split_once('.') {
+                Some((_, variable)) if plain => variable,
+                _ => column.name.as_str(),
+            };
+            (name, cell)
         });
         let written = self.out.header(columns);
         written.map_err(|e| self.io(e))
     }
 
+    fn samples(&self, step: u64) -> bool {
+        step.is_multiple_of(self.interval) || step == self.last
+    }
+
     fn observed(&mut self, step: u64, time: f64, values: &Values) -> Result<(), ObserverError> {
-        if !step.is_multiple_of(self.interval) {
+        if !self.samples(step) {
             return Ok(());
         }
+        self.rows += 1;
         let written = self
             .out
             .row(time, &values.reals, &values.integers, &values.booleans);

@@ -15,13 +15,16 @@
 
 use std::f64::consts::PI;
 
+use serde::Deserialize;
+
 use super::RoadError;
 
 /// The reference spatial frequency of ISO 8608, cycles/m.
 pub const N0: f64 = 0.1;
 
-/// ISO 8608 road classes, A (very good) to H (very poor).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// ISO 8608 road classes, A (very good) to H (very poor); in a file, the letter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "String")]
 pub enum RoadClass {
     A,
     B,
@@ -60,8 +63,19 @@ impl RoadClass {
     }
 }
 
-/// How to synthesise a random road.
-#[derive(Debug, Clone, Copy, PartialEq)]
+impl TryFrom<String> for RoadClass {
+    type Error = String;
+
+    fn try_from(letter: String) -> Result<Self, String> {
+        Self::from_letter(&letter)
+            .ok_or_else(|| format!("road class `{letter}` is not one of A to H"))
+    }
+}
+
+/// How to synthesise a random road. In a file (`kind = "iso8608"`): `class` (A to H), `speed`
+/// (m/s), `seed`, and optionally `waviness`, `n_min`, `n_max` (cycles/m) and `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(from = "Iso8608Keys")]
 pub struct RandomRoadSpec {
     /// Gd(n0) in m^3.
     pub gd0: f64,
@@ -90,6 +104,32 @@ impl RandomRoadSpec {
     }
 }
 
+/// The keys of a random road in a file: a class instead of Gd(n0), the band as two keys.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Iso8608Keys {
+    class: RoadClass,
+    speed: f64,
+    seed: u64,
+    waviness: Option<f64>,
+    n_min: Option<f64>,
+    n_max: Option<f64>,
+    count: Option<usize>,
+}
+
+impl From<Iso8608Keys> for RandomRoadSpec {
+    fn from(keys: Iso8608Keys) -> Self {
+        let mut spec = RandomRoadSpec::class(keys.class, keys.speed, keys.seed);
+        spec.waviness = keys.waviness.unwrap_or(spec.waviness);
+        spec.band = (
+            keys.n_min.unwrap_or(spec.band.0),
+            keys.n_max.unwrap_or(spec.band.1),
+        );
+        spec.count = keys.count.unwrap_or(spec.count);
+        spec
+    }
+}
+
 /// One cosine of the sum.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Component {
@@ -99,8 +139,9 @@ struct Component {
     phase: f64,
 }
 
-/// A synthesised ISO 8608 road.
-#[derive(Debug, Clone, PartialEq)]
+/// A synthesised ISO 8608 road; read from a file as its [`RandomRoadSpec`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "RandomRoadSpec")]
 pub struct RandomRoad {
     spec: RandomRoadSpec,
     components: Vec<Component>,
@@ -200,6 +241,14 @@ fn validate(spec: &RandomRoadSpec) -> Result<(), RoadError> {
         None
     };
     problem.map_or(Ok(()), |p| Err(RoadError::Parameter(p)))
+}
+
+impl TryFrom<RandomRoadSpec> for RandomRoad {
+    type Error = RoadError;
+
+    fn try_from(spec: RandomRoadSpec) -> Result<Self, RoadError> {
+        Self::new(spec)
+    }
 }
 
 /// SplitMix64 (Steele, Lea, Flood 2014): tiny, and the same sequence on every platform and

@@ -1,7 +1,9 @@
 //! A road given as samples, by time or by distance driven at a constant speed, interpolated
 //! linearly and held level before the first and after the last sample.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
 
 use super::RoadError;
 
@@ -14,12 +16,43 @@ pub enum TableAxis {
     Distance { speed: f64 },
 }
 
-/// Road samples (axis, height in m), the axis strictly increasing.
-#[derive(Debug, Clone, PartialEq)]
+/// Road samples (axis, height in m), the axis strictly increasing. In a file (`kind = "csv"`):
+/// `file` (a CSV of two columns), `by` (`"time"`, or `"distance"` with a `speed` in m/s); the
+/// experiment reader makes `file` absolute before the table is read.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "TableFile")]
 pub struct Table {
     axis: TableAxis,
     x: Vec<f64>,
     z: Vec<f64>,
+}
+
+/// The keys of a road table in a file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TableFile {
+    file: PathBuf,
+    by: String,
+    speed: Option<f64>,
+}
+
+impl TryFrom<TableFile> for Table {
+    type Error = RoadError;
+
+    fn try_from(keys: TableFile) -> Result<Self, RoadError> {
+        let parameter = |message: &str| Err(RoadError::Parameter(message.to_owned()));
+        let axis = match (keys.by.as_str(), keys.speed) {
+            ("time", None) => TableAxis::Time,
+            ("distance", Some(speed)) => TableAxis::Distance { speed },
+            ("distance", None) => return parameter("a CSV road by distance needs a speed (m/s)"),
+            ("time", Some(_)) => return parameter("a CSV road by time takes no speed"),
+            (other, _) => {
+                let message = format!("by = \"{other}\": expected \"time\" or \"distance\"");
+                return parameter(&message);
+            }
+        };
+        Self::read(&keys.file, axis)
+    }
 }
 
 impl Table {

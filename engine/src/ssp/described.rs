@@ -1,28 +1,37 @@
 //! An FMU known only by its model description: enough to check an experiment against its ports
 //! and to export it, without loading a binary (which may not even be built for this platform).
 
-use crate::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
+use std::sync::Arc;
+
+use crate::importer::Fmu;
+use crate::importer::ports::enumerations;
+use crate::participant::{
+    Direction, EnumerationItem, Participant, ParticipantError, Port, PortType, StepOutcome,
+};
 
 /// The ports of an FMU, accepting start values for its inputs and parameters and refusing to run.
 #[derive(Debug, Clone)]
 pub struct Described {
     name: String,
     ports: Vec<Port>,
+    enumerations: Vec<Option<Arc<[EnumerationItem]>>>,
 }
 
 impl Described {
-    pub fn new(name: &str, ports: Vec<Port>) -> Self {
+    pub fn new(name: &str, fmu: &Fmu) -> Self {
         Self {
             name: name.to_owned(),
-            ports,
+            ports: fmu.ports(),
+            enumerations: enumerations(fmu.description()),
         }
     }
 
     fn accept(&self, kind: PortType, refs: &[u32]) -> Result<(), ParticipantError> {
         let settable = |r: u32| {
-            self.ports
-                .iter()
-                .any(|p| p.kind == kind && p.reference == r && p.direction != Direction::Output)
+            self.ports.iter().any(|p| {
+                let settable = matches!(p.direction, Direction::Input | Direction::Parameter);
+                p.kind == kind && p.reference == r && settable
+            })
         };
         match refs.iter().find(|&&r| !settable(r)) {
             None => Ok(()),
@@ -49,6 +58,14 @@ impl Participant for Described {
 
     fn ports(&self) -> &[Port] {
         &self.ports
+    }
+
+    fn enumeration(&self, port: usize) -> Option<&[EnumerationItem]> {
+        self.enumerations.get(port)?.as_deref()
+    }
+
+    fn set_string(&mut self, refs: &[u32], _values: &[&str]) -> Result<(), ParticipantError> {
+        self.accept(PortType::String, refs)
     }
 
     fn initialize(&mut self, _start: f64, _stop: Option<f64>) -> Result<(), ParticipantError> {

@@ -4,8 +4,12 @@
 use std::path::PathBuf;
 
 use crate::algorithm::Method;
-use crate::experiment::{Experiment, FmuSpec, RoadSpec, StartValue};
+use std::path::Path;
+
+use crate::experiment::{Entry, Environment, Experiment, StartValue};
 use crate::importer::Fmu;
+use crate::kinds::fmu::FmuSpec;
+use crate::kinds::road::RoadSpec;
 use crate::participant::{Direction, Participant, PortType};
 use crate::road::Road;
 use crate::system::{PortId, System};
@@ -39,11 +43,12 @@ pub struct Connector {
 }
 
 /// A start value in the type of its variable.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum ParameterValue {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    String(String),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -107,14 +112,33 @@ impl SspSystem {
     /// describes it for SSP.
     pub fn from_experiment(experiment: &Experiment) -> Result<Self, SspError> {
         refuse_multi_rate(experiment)?;
-        let assembled = experiment.assemble(describe)?;
-        let system = &assembled.system;
-        let components = experiment
-            .fmus
+        let fmus = experiment
+            .participants
             .iter()
-            .map(|spec| component(system, spec))
+            .map(
+                |entry| match (entry.spec_as::<FmuSpec>(), entry.spec_as::<RoadSpec>()) {
+                    (Some(fmu), _) => Ok(Some((entry, fmu))),
+                    (None, Some(_)) => Ok(None),
+                    (None, None) => Err(SspError::Unsupported {
+                        what: format!("participant `{}` of kind `{}`", entry.name, entry.kind),
+                        why: "only FMUs and roads can be exported to SSP".to_owned(),
+                    }),
+                },
+            )
             .collect::<Result<Vec<_>, _>>()?;
-        let (inputs, connections) = wiring(system, &experiment.roads)?;
+        let assembled = experiment.assemble(&Environment::new(&describe))?;
+        let system = &assembled.system;
+        let components = fmus
+            .into_iter()
+            .flatten()
+            .map(|(entry, fmu)| component(system, entry, fmu))
+            .collect::<Result<Vec<_>, _>>()?;
+        let roads: Vec<(&str, &RoadSpec)> = experiment
+            .participants
+            .iter()
+            .filter_map(|e| Some((e.name.as_str(), e.spec_as::<RoadSpec>()?)))
+            .collect();
+        let (inputs, connections) = wiring(system, &roads)?;
         let name = experiment
             .file
             .file_stem()
@@ -134,7 +158,7 @@ impl SspSystem {
 
 fn refuse_multi_rate(experiment: &Experiment) -> Result<(), SspError> {
     let tolerance = 1e-9 * experiment.step;
-    match experiment.fmus.iter().find(|f| {
+    match experiment.participants.iter().find(|f| {
         f.step
             .is_some_and(|s| (s - experiment.step).abs() > tolerance)
     }) {
@@ -152,26 +176,26 @@ fn refuse_multi_rate(experiment: &Experiment) -> Result<(), SspError> {
 }
 
 /// The loader of `Experiment::assemble`: the FMU's ports from its model description.
-fn describe(spec: &FmuSpec) -> Result<Box<dyn Participant>, String> {
-    if !spec.path.is_file() {
+fn describe(name: &str, path: &Path) -> Result<Box<dyn Participant>, String> {
+    if !path.is_file() {
         return Err(
             "an SSP archive holds .fmu files: export needs the packed FMU, not a folder \
                     or a missing file"
                 .to_owned(),
         );
     }
-    let fmu = Fmu::open(&spec.path).map_err(|e| e.to_string())?;
+    let fmu = Fmu::open(path).map_err(|e| e.to_string())?;
     fmu.check().map_err(|e| e.to_string())?;
     fmu.co_simulation().map_err(|e| e.to_string())?;
-    Ok(Box::new(Described::new(&spec.name, fmu.ports())))
+    Ok(Box::new(Described::new(name, &fmu)))
 }
 
-fn component(system: &System, spec: &FmuSpec) -> Result<Component, SspError> {
+fn component(system: &System, entry: &Entry, spec: &FmuSpec) -> Result<Component, SspError> {
     let missing = || SspError::Unsupported {
-        what: format!("`{}`", spec.name),
+        what: format!("`{}`", entry.name),
         why: "the instance is missing from the assembled system".to_owned(),
     };
-    let index = system.index_of(&spec.name).ok_or_else(missing)?;
+    let index = system.index_of(&entry.name).ok_or_else(missing)?;
     let participant = &system.participants()[index];
     let connected = |port: usize| {
         let id = PortId {
@@ -180,7 +204,7 @@ fn component(system: &System, spec: &FmuSpec) -> Result<Component, SspError> {
         };
         system.connections().iter().any(|c| c.to == id)
     };
-    let started = |name: &str| spec.start.iter().any(|(v, _)| v.value == name);
+    let started = |name: &str| entry.start.iter().any(|(v, _)| v.value == name);
     let connectors = participant
         .ports()
         .iter()
@@ -199,26 +223,26 @@ fn component(system: &System, spec: &FmuSpec) -> Result<Component, SspError> {
             })
         })
         .collect();
-    let parameters = spec
+    let parameters = entry
         .start
         .iter()
         .filter_map(|(variable, value)| {
             let port = participant
                 .ports()
                 .iter()
-                .find(|p| p.name == variable.value)?;
+                .position(|p| p.name == variable.value)?;
             Some(Parameter {
                 name: variable.value.clone(),
-                value: typed(port.kind, value)?,
+                value: typed(participant.as_ref(), port, value)?,
             })
         })
         .collect();
     let file_name = spec.path.file_name().map_or_else(
-        || format!("{}.fmu", spec.name),
+        || format!("{}.fmu", entry.name),
         |f| f.to_string_lossy().into_owned(),
     );
     Ok(Component {
-        name: spec.name.clone(),
+        name: entry.name.clone(),
         fmu: spec.path.clone(),
         source: format!("resources/{file_name}"),
         connectors,
@@ -226,15 +250,28 @@ fn component(system: &System, spec: &FmuSpec) -> Result<Component, SspError> {
     })
 }
 
-/// A start value in its variable's type (assembly has already checked that it fits).
-fn typed(kind: PortType, value: &StartValue) -> Option<ParameterValue> {
+/// A start value in its variable's type (assembly has already checked that it fits); an
+/// enumeration item's name becomes its number.
+fn typed(participant: &dyn Participant, port: usize, value: &StartValue) -> Option<ParameterValue> {
+    let kind = participant.ports().get(port)?.kind;
     match (kind, value) {
         (PortType::Real, StartValue::Real(v)) => Some(ParameterValue::Real(*v)),
         (PortType::Real, StartValue::Integer(v)) => Some(ParameterValue::Real(*v as f64)),
+        (PortType::Real, StartValue::Word(w)) => w.trim().parse().ok().map(ParameterValue::Real),
         (PortType::Integer, StartValue::Integer(v)) => {
             i32::try_from(*v).ok().map(ParameterValue::Integer)
         }
+        (PortType::Integer, StartValue::Text(name) | StartValue::Word(name)) => {
+            let items = participant.enumeration(port);
+            let item = items.and_then(|items| items.iter().find(|i| i.name == name.trim()));
+            item.map(|i| i.value)
+                .or_else(|| name.trim().parse().ok())
+                .map(ParameterValue::Integer)
+        }
         (PortType::Boolean, StartValue::Boolean(v)) => Some(ParameterValue::Boolean(*v)),
+        (PortType::String, StartValue::Text(v) | StartValue::Word(v)) => {
+            Some(ParameterValue::String(v.clone()))
+        }
         _ => None,
     }
 }
@@ -242,7 +279,7 @@ fn typed(kind: PortType, value: &StartValue) -> Option<ParameterValue> {
 /// The connections, with every road output that feeds an FMU turned into a system input.
 fn wiring(
     system: &System,
-    roads: &[RoadSpec],
+    roads: &[(&str, &RoadSpec)],
 ) -> Result<(Vec<SystemInput>, Vec<SspConnection>), SspError> {
     let mut inputs: Vec<SystemInput> = Vec::new();
     let mut connections = Vec::new();
@@ -252,15 +289,15 @@ fn wiring(
         let (Some(from_port), Some(to_port)) = (system.port(c.from), system.port(c.to)) else {
             continue;
         };
-        let road = roads.iter().find(|r| r.name == from.name());
+        let road = roads.iter().find(|(name, _)| *name == from.name());
         let start_element = match road {
             None => Some(from.name().to_owned()),
-            Some(spec) => {
+            Some((road_name, spec)) => {
                 let name = system.qualified_name(c.from);
                 if !inputs.iter().any(|i| i.name == name) {
-                    let road = Road::new(&spec.name, spec.profile.clone()).map_err(|e| {
+                    let road = Road::new(road_name, spec.profile.clone()).map_err(|e| {
                         SspError::Unsupported {
-                            what: format!("road `{}`", spec.name),
+                            what: format!("road `{road_name}`"),
                             why: e.to_string(),
                         }
                     })?;

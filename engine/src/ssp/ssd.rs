@@ -74,6 +74,7 @@ fn type_element(ty: PortType) -> &'static str {
         PortType::Real => "<ssc:Real/>",
         PortType::Integer => "<ssc:Integer/>",
         PortType::Boolean => "<ssc:Boolean/>",
+        PortType::String => "<ssc:String/>",
     }
 }
 

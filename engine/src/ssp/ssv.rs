@@ -24,10 +24,11 @@ pub fn parameter_set(system: &SspSystem, component: &Component) -> String {
     );
     doc.line(1, "<ssv:Parameters>");
     for p in &component.parameters {
-        let (tag, value) = match p.value {
-            ParameterValue::Real(v) => ("Real", format_f64(v)),
+        let (tag, value) = match &p.value {
+            ParameterValue::Real(v) => ("Real", format_f64(*v)),
             ParameterValue::Integer(v) => ("Integer", v.to_string()),
             ParameterValue::Boolean(v) => ("Boolean", v.to_string()),
+            ParameterValue::String(v) => ("String", v.clone()),
         };
         doc.line(
             2,

@@ -7,7 +7,8 @@ use std::rc::Rc;
 
 use engine::algorithm::{Layout, Observer, ObserverError, RunInfo, Values};
 use engine::participant::{
-    Direction, Participant, ParticipantError, Port, PortType, Snapshot, StepOutcome,
+    Direction, EnumerationItem, Participant, ParticipantError, Port, PortType, Snapshot,
+    StepOutcome,
 };
 
 /// A shared, ordered record of calls: `"name.call t=..."` strings.
@@ -52,6 +53,10 @@ pub struct Mock {
     pub saveable: bool,
     pub time: f64,
     pub steps: Vec<(f64, f64)>,
+    /// The items of the enumeration of one port: (port index, items).
+    pub enumeration: Option<(usize, Vec<EnumerationItem>)>,
+    /// Every Integer, Boolean and String value set: (reference, value as text).
+    pub set_values: Vec<(u32, String)>,
 }
 
 impl Mock {
@@ -74,6 +79,8 @@ impl Mock {
             saveable: false,
             time: 0.0,
             steps: Vec::new(),
+            enumeration: None,
+            set_values: Vec::new(),
         }
     }
 
@@ -153,7 +160,9 @@ impl Participant for Mock {
         Ok(())
     }
 
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), ParticipantError> {
+    fn set_integer(&mut self, refs: &[u32], values: &[i32]) -> Result<(), ParticipantError> {
+        let set = refs.iter().zip(values).map(|(&r, v)| (r, v.to_string()));
+        self.set_values.extend(set);
         Ok(())
     }
 
@@ -161,8 +170,23 @@ impl Participant for Mock {
         Ok(())
     }
 
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), ParticipantError> {
+    fn set_boolean(&mut self, refs: &[u32], values: &[bool]) -> Result<(), ParticipantError> {
+        let set = refs.iter().zip(values).map(|(&r, v)| (r, v.to_string()));
+        self.set_values.extend(set);
         Ok(())
+    }
+
+    fn set_string(&mut self, refs: &[u32], values: &[&str]) -> Result<(), ParticipantError> {
+        let set = refs.iter().zip(values).map(|(&r, v)| (r, (*v).to_owned()));
+        self.set_values.extend(set);
+        Ok(())
+    }
+
+    fn enumeration(&self, port: usize) -> Option<&[EnumerationItem]> {
+        match &self.enumeration {
+            Some((p, items)) if *p == port => Some(items),
+            _ => None,
+        }
     }
 
     fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> Result<(), ParticipantError> {

@@ -1,18 +1,19 @@
 //! `qcar run EXPERIMENT.toml`: read the experiment, load its FMUs, build the system, run it with
 //! progress on stderr, and stream the results to CSV. On a failure mid-run the results up to the
 //! last good communication point stay in the file, and the message says which participant, which
-//! call and which time.
+//! call and which time. With `--real-time`, every communication point waits for its wall-clock
+//! deadline, and the run ends with how well it kept time.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
 
 use engine::algorithm::{self, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
-use engine::experiment::{Assembled, Experiment, FmuSpec};
-use engine::importer::Fmu;
-use engine::importer::instance::InstanceOptions;
-use engine::participant::Participant;
+use engine::experiment::{Assembled, Environment, Experiment};
+use engine::loader::Loader;
+use engine::pacer::Pacer;
 use engine::results::CsvWriter;
 
 /// Arguments of `qcar run`.
@@ -27,6 +28,10 @@ pub struct Args {
     /// Stop time in s, instead of the experiment's stop_time.
     #[arg(long)]
     pub stop_time: Option<f64>,
+    /// Pace the run by the wall clock: each communication point waits for its deadline,
+    /// FACTOR times real time (default 1; 2 runs twice as fast as the clock).
+    #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
+    pub real_time: Option<f64>,
 }
 
 /// Runs `qcar run`.
@@ -38,7 +43,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let Assembled {
         mut system,
         settings,
-    } = experiment.assemble(load_fmu)?;
+    } = experiment.assemble(&Environment::new(&Loader::default()))?;
     // Settings and schedule (an algebraic loop) are checked before the results file is touched.
     algorithm::prepare(&system, &settings)?;
     let output = args
@@ -51,11 +56,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let mut writer = CsvWriter::create(&output, experiment.recorded(), experiment.output_interval)?;
     let mut progress = Progress::new();
+    let mut pacer = args.real_time.map(Pacer::real_time).transpose()?;
     let started = Instant::now();
     let (result, cpu) = super::clock::cpu_time_of(|| {
-        algorithm::run(&mut system, &settings, &mut [&mut writer, &mut progress])
+        let observers: &mut [&mut dyn Observer] = &mut [&mut writer, &mut progress];
+        match pacer.as_mut() {
+            Some(pacer) => algorithm::run_paced(&mut system, &settings, observers, pacer),
+            None => algorithm::run(&mut system, &settings, observers),
+        }
     });
     let wall = started.elapsed().as_secs_f64();
+    if let Some(pacer) = &pacer {
+        crate::eprintln_or_drop!("{}", pacer.report());
+    }
     match result {
         Ok(summary) => {
             crate::eprintln_or_drop!(
@@ -93,23 +106,8 @@ fn kept_results(output: &Path, last_time: Option<f64>) -> String {
     }
 }
 
-/// The one place FMUs are loaded, so the experiment code stays independent of the importer.
-fn load_fmu(spec: &FmuSpec) -> Result<Box<dyn Participant>, String> {
-    let fmu = Fmu::open(&spec.path).map_err(|e| e.to_string())?;
-    for warning in fmu.warnings() {
-        crate::eprintln_or_drop!(
-            "warning: {} ({}): {warning}",
-            spec.name,
-            spec.path.display()
-        );
-    }
-    let instance = fmu
-        .instantiate(&spec.name, &InstanceOptions::default())
-        .map_err(|e| e.to_string())?;
-    Ok(Box::new(instance))
-}
-
-/// Shows progress on stderr about once a second, for runs long enough to need it.
+/// Shows progress on stderr for runs long enough to need it: a line rewritten in place about
+/// once a second on a terminal, else a plain line every five seconds (for logs and CI).
 struct Progress {
     started: Instant,
     last_print: Instant,
@@ -117,11 +115,10 @@ struct Progress {
     stop: f64,
     printed: bool,
     last_time: Option<f64>,
+    terminal: bool,
 }
 
 impl Progress {
-    const EVERY: Duration = Duration::from_secs(1);
-
     fn new() -> Self {
         let now = Instant::now();
         Self {
@@ -131,13 +128,22 @@ impl Progress {
             stop: 0.0,
             printed: false,
             last_time: None,
+            terminal: std::io::stderr().is_terminal(),
         }
+    }
+
+    fn every(&self) -> Duration {
+        Duration::from_secs(if self.terminal { 1 } else { 5 })
     }
 }
 
 impl Observer for Progress {
     fn wants(&self) -> Wanted {
         Wanted::Only(Vec::new())
+    }
+
+    fn samples(&self, _step: u64) -> bool {
+        false
     }
 
     fn started(&mut self, _layout: &Layout, info: &RunInfo) -> Result<(), ObserverError> {
@@ -151,17 +157,23 @@ impl Observer for Progress {
     fn observed(&mut self, step: u64, time: f64, _values: &Values) -> Result<(), ObserverError> {
         self.last_time = Some(time);
         // Reading the clock costs more than a master step: look only every 4096 steps.
-        if !step.is_multiple_of(4096) || self.last_print.elapsed() < Self::EVERY {
+        if !step.is_multiple_of(4096) || self.last_print.elapsed() < self.every() {
             return Ok(());
         }
         self.last_print = Instant::now();
-        self.printed = true;
         let percent = 100.0 * step as f64 / self.steps as f64;
-        crate::eprint_or_drop!(
-            "\r{percent:5.1} %  t = {time:.3} s of {:.3} s  ({:.1} s wall time)",
-            self.stop,
-            self.started.elapsed().as_secs_f64()
-        );
+        let wall = self.started.elapsed().as_secs_f64();
+        let stop = self.stop;
+        if self.terminal {
+            self.printed = true;
+            crate::eprint_or_drop!(
+                "\r{percent:5.1} %  t = {time:.3} s of {stop:.3} s  ({wall:.1} s wall time)"
+            );
+        } else {
+            crate::eprintln_or_drop!(
+                "qcar: {percent:.1} %, t = {time:.3} s of {stop:.3} s ({wall:.1} s wall time)"
+            );
+        }
         Ok(())
     }
 

@@ -1,30 +1,31 @@
 //! `qcar simulate`: run one FMU alone, as `fmpy simulate` does, streaming its outputs to CSV.
 //!
 //! The run is a recipe: model description -> settings -> start values -> inputs -> recorder ->
-//! loop. At each communication point `t_n = start + n*h` (never accumulated) the inputs for
-//! `t_n` are set, the outputs are read and, on output points, written, then the FMU steps to
-//! `t_{n+1}`; so a recorded output is consistent with the inputs recorded at the same time. The
-//! last step is shortened to end exactly at the stop time. The CSV is streamed in 64 KiB blocks
-//! and flushed also when the run fails, so it holds every row up to the last good
-//! communication point.
-//!
-//! The rows are formatted by `results::csv`, as `qcar run`'s are; only the columns differ:
-//! `results::CsvWriter` observes a coupled system (columns `instance.variable`), while fmpy's
-//! files name plain variables.
+//! run. It goes through the engine like any coupled system: the FMU is one participant, the
+//! input file another (a [`TableSource`] whose columns feed the inputs of the same names), and
+//! the CSV an observer. At each communication point `t_n = start + n*h` (never accumulated)
+//! the inputs for `t_n` are set, the outputs are read and, on output points, written, then the
+//! FMU steps to `t_{n+1}`; so a recorded output is consistent with the inputs recorded at the
+//! same time. The inputs at the start are the FMU's initial inputs. The last step is shortened
+//! to end exactly at the stop time. The CSV names plain variables, as fmpy's does, and is
+//! flushed also when the run fails, so it holds every row up to the last good point.
 
 use std::fs::File;
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use modeldesc::{Causality, ModelDescription, ScalarVariable, ValueType};
+use modeldesc::ModelDescription;
 
-use engine::importer::ports::port_type;
-use engine::importer::{Fmu, FmuInstance, InstanceOptions};
-use engine::input::InputTable;
-use engine::participant::{Direction, Participant, ParticipantError, PortType, StepOutcome};
-use engine::results::csv::{Cell, CsvFile};
+use engine::algorithm::{self, Layout, Method, Observer, ObserverError, RunInfo, Settings, Values};
+use engine::experiment::{StartValue, set_start_value};
+use engine::importer::InstanceOptions;
+use engine::input::{InputTable, TableSource};
+use engine::loader::Loader;
+use engine::participant::{Direction, Participant, PortType};
+use engine::results::CsvWriter;
+use engine::system::System;
 
 /// Number of output points when neither the arguments nor the FMU give an interval (as fmpy).
 const DEFAULT_POINTS: f64 = 500.0;
@@ -117,60 +118,83 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The instance name of the input file's participant: not a C identifier, so it cannot be the
+/// FMU's.
+const INPUTS: &str = "input-file";
+
 /// Opens, runs and closes the FMU as `args` say.
 pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let started = Instant::now();
-    let fmu = Fmu::open(&args.fmu)?;
-    for warning in fmu.warnings() {
-        crate::eprintln_or_drop!("qcar: {}: {warning}", args.fmu.display());
-    }
-    let md = fmu.description();
-    let settings = Settings::new(args, md)?;
-    let mut outputs = Outputs::select(md, &args.output_variables)?;
-    let mut inputs = match &args.input_file {
-        Some(path) => Some(Inputs::read(path, &fmu)?),
-        None => None,
-    };
-    let name = fmu.co_simulation()?.model_identifier.clone();
     let options = InstanceOptions {
         logging_on: args.debug_logging,
         tolerance: args.relative_tolerance,
         ..InstanceOptions::default()
     };
-    let mut instance = fmu.instantiate(&name, &options)?;
-    apply_start_values(&mut instance, md, &args.start_values)?;
-    let mut csv = Csv::create(args.output_file.as_deref(), &outputs)?;
-    let (result, cpu) = super::clock::cpu_time_of(|| {
-        run_loop(
-            &mut instance,
-            &settings,
-            &mut outputs,
-            inputs.as_mut(),
-            &mut csv,
-        )
+    let loader = Loader::new(options.clone()).with_warnings(|path, warning| {
+        crate::eprintln_or_drop!("qcar: {}: {warning}", path.display());
     });
-    let flushed = csv.finish();
-    let terminated = instance.terminate();
-    let mut summary = result.with_context(|| format!("simulating {}", args.fmu.display()))?;
-    flushed?;
-    terminated?;
-    summary.wall = started.elapsed();
-    summary.cpu = cpu;
-    Ok(summary)
+    let fmu = loader.open(&args.fmu)?;
+    let md = fmu.description();
+    let grid = Grid::new(args, md)?;
+    let name = fmu.co_simulation()?.model_identifier.clone();
+    let mut instance = fmu.instantiate(&name, &options)?;
+    let recorded = recorded_variables(&instance, &args.output_variables)?;
+    apply_start_values(&mut instance, &name, &args.start_values)?;
+    let mut system = System::new();
+    system.add(Box::new(instance))?;
+    if let Some(path) = &args.input_file {
+        let source = input_source(&system, &name, path)?;
+        let signals: Vec<String> = source.ports().iter().map(|p| p.name.clone()).collect();
+        system.add(Box::new(source))?;
+        for signal in signals {
+            system.connect_names(&format!("{INPUTS}.{signal}"), &format!("{name}.{signal}"))?;
+        }
+    }
+    let settings = Settings::fixed(Method::GaussSeidel, grid.start, grid.stop, grid.step);
+    algorithm::prepare(&system, &settings)?;
+    let qualified = recorded.iter().map(|v| format!("{name}.{v}")).collect();
+    let (out, target) = output(args)?;
+    let mut writer = CsvWriter::new(out, target, qualified, grid.every).with_plain_names();
+    let mut progress = Progress::default();
+    let (result, cpu) = super::clock::cpu_time_of(|| {
+        algorithm::run(&mut system, &settings, &mut [&mut writer, &mut progress])
+    });
+    let run = result.with_context(|| format!("simulating {}", args.fmu.display()))?;
+    Ok(Summary {
+        start: grid.start,
+        end: run.end_time,
+        step_size: grid.step,
+        steps: run.last_step,
+        rows: writer.rows(),
+        discarded: run.discarded_by.is_some(),
+        wall: started.elapsed(),
+        cpu,
+    })
+}
+
+/// Where the CSV goes: the output file, or standard output.
+fn output(args: &Args) -> anyhow::Result<(Box<dyn Write>, String)> {
+    Ok(match &args.output_file {
+        Some(path) => {
+            let file =
+                File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            (Box::new(file), path.display().to_string())
+        }
+        None => (Box::new(io::stdout()), "standard output".to_owned()),
+    })
 }
 
 /// Start, stop, step and output interval, defaulted as fmpy does.
 #[derive(Debug, Clone, Copy)]
-struct Settings {
+struct Grid {
     start: f64,
     stop: f64,
     step: f64,
-    steps: u64,
     /// Write a row every this many steps.
     every: u64,
 }
 
-impl Settings {
+impl Grid {
     fn new(args: &Args, md: &ModelDescription) -> anyhow::Result<Self> {
         let experiment = md.default_experiment.clone().unwrap_or_default();
         let start = args.start_time.or(experiment.start_time).unwrap_or(0.0);
@@ -195,107 +219,12 @@ impl Settings {
                 "the output interval {interval} s is not a whole multiple of the step size {step} s"
             );
         }
-        // Rounding-safe count of steps: a last step shorter than 1e-9 h is dropped.
-        let steps = ((stop - start) / step - 1e-9).ceil().max(1.0);
-        if steps > 1e15 {
-            bail!("{steps} steps of {step} s are too many");
-        }
         Ok(Self {
             start,
             stop,
             step,
-            steps: steps as u64,
             every: ratio as u64,
         })
-    }
-
-    /// The step from communication point `n`: the step size itself, so every step of a fixed-step
-    /// run is the same number (an FMU that caches per step size, as QuarterCar.fmu does, then
-    /// computes once), except a last step that the stop time cuts short.
-    fn step_from(&self, n: u64) -> f64 {
-        let rest = self.stop - self.time(n);
-        let on_grid = (rest - self.step).abs() <= 1e-9 * self.step;
-        if n + 1 >= self.steps && !on_grid {
-            rest
-        } else {
-            self.step
-        }
-    }
-
-    /// The time of communication point `n`: computed, never accumulated.
-    fn time(&self, n: u64) -> f64 {
-        if n >= self.steps {
-            self.stop
-        } else {
-            self.start + n as f64 * self.step
-        }
-    }
-}
-
-/// The recorded variables and their batched value buffers (allocated once).
-struct Outputs {
-    names: Vec<String>,
-    /// Per column: its type and index into that type's buffer.
-    columns: Vec<(PortType, usize)>,
-    real_refs: Vec<u32>,
-    reals: Vec<f64>,
-    integer_refs: Vec<u32>,
-    integers: Vec<i32>,
-    boolean_refs: Vec<u32>,
-    booleans: Vec<bool>,
-}
-
-impl Outputs {
-    /// `names`, or every output variable if empty.
-    fn select(md: &ModelDescription, names: &[String]) -> anyhow::Result<Self> {
-        let chosen: Vec<&ScalarVariable> = if names.is_empty() {
-            let outputs = md.model_variables.iter();
-            let outputs = outputs.filter(|v| v.effective_causality() == Causality::Output);
-            outputs
-                .filter(|v| v.value_type() != ValueType::String)
-                .collect()
-        } else {
-            names
-                .iter()
-                .map(|name| md.variable_by_name(name).with_context(|| no_variable(name)))
-                .collect::<anyhow::Result<_>>()?
-        };
-        let mut outputs = Self {
-            names: Vec::new(),
-            columns: Vec::new(),
-            real_refs: Vec::new(),
-            reals: Vec::new(),
-            integer_refs: Vec::new(),
-            integers: Vec::new(),
-            boolean_refs: Vec::new(),
-            booleans: Vec::new(),
-        };
-        for variable in chosen {
-            let Some(kind) = port_type(variable.value_type()) else {
-                bail!(
-                    "cannot record {:?}: String variables are not recorded",
-                    variable.name
-                );
-            };
-            let refs = match kind {
-                PortType::Real => &mut outputs.real_refs,
-                PortType::Integer => &mut outputs.integer_refs,
-                PortType::Boolean => &mut outputs.boolean_refs,
-            };
-            outputs.columns.push((kind, refs.len()));
-            refs.push(variable.value_reference);
-            outputs.names.push(variable.name.clone());
-        }
-        outputs.reals = vec![0.0; outputs.real_refs.len()];
-        outputs.integers = vec![0; outputs.integer_refs.len()];
-        outputs.booleans = vec![false; outputs.boolean_refs.len()];
-        Ok(outputs)
-    }
-
-    fn read(&mut self, instance: &mut FmuInstance) -> Result<(), ParticipantError> {
-        instance.get_real(&self.real_refs, &mut self.reals)?;
-        instance.get_integer(&self.integer_refs, &mut self.integers)?;
-        instance.get_boolean(&self.boolean_refs, &mut self.booleans)
     }
 }
 
@@ -303,77 +232,47 @@ fn no_variable(name: &str) -> String {
     format!("the FMU has no variable named {name:?}")
 }
 
-/// The input table with, per signal, where its value goes (batched, buffers allocated once).
-struct Inputs {
-    table: InputTable,
-    /// Per signal: its type and index into that type's buffer.
-    targets: Vec<(PortType, usize)>,
-    real_refs: Vec<u32>,
-    reals: Vec<f64>,
-    integer_refs: Vec<u32>,
-    integers: Vec<i32>,
-    boolean_refs: Vec<u32>,
-    booleans: Vec<bool>,
+/// `names`, or every output but Strings if empty; each must be a variable with a port.
+fn recorded_variables(fmu: &dyn Participant, names: &[String]) -> anyhow::Result<Vec<String>> {
+    let ports = fmu.ports();
+    if names.is_empty() {
+        let outputs = ports.iter().filter(|p| p.direction == Direction::Output);
+        let outputs = outputs.filter(|p| p.kind != PortType::String);
+        return Ok(outputs.map(|p| p.name.clone()).collect());
+    }
+    for name in names {
+        let port = ports
+            .iter()
+            .find(|p| &p.name == name)
+            .with_context(|| no_variable(name))?;
+        if port.kind == PortType::String {
+            bail!("cannot record {name:?}: String variables are not recorded");
+        }
+    }
+    Ok(names.to_vec())
 }
 
-impl Inputs {
-    fn read(path: &Path, fmu: &Fmu) -> anyhow::Result<Self> {
-        let ports = fmu.ports();
-        let input = |name: &str| {
-            ports
-                .iter()
-                .find(|p| p.direction == Direction::Input && p.name == name)
-        };
-        let table = InputTable::read(path, |name| input(name).map(|p| p.kind))?;
-        let mut inputs = Self {
-            table,
-            targets: Vec::new(),
-            real_refs: Vec::new(),
-            reals: Vec::new(),
-            integer_refs: Vec::new(),
-            integers: Vec::new(),
-            boolean_refs: Vec::new(),
-            booleans: Vec::new(),
-        };
-        for signal in inputs.table.signals() {
-            let Some(port) = input(&signal.name) else {
-                continue;
-            };
-            let refs = match port.kind {
-                PortType::Real => &mut inputs.real_refs,
-                PortType::Integer => &mut inputs.integer_refs,
-                PortType::Boolean => &mut inputs.boolean_refs,
-            };
-            inputs.targets.push((port.kind, refs.len()));
-            refs.push(port.reference);
-        }
-        inputs.reals = vec![0.0; inputs.real_refs.len()];
-        inputs.integers = vec![0; inputs.integer_refs.len()];
-        inputs.booleans = vec![false; inputs.boolean_refs.len()];
-        Ok(inputs)
-    }
-
-    /// Sets every input to its value at `t`.
-    fn apply(&mut self, instance: &mut FmuInstance, t: f64) -> Result<(), ParticipantError> {
-        for (signal, &(kind, slot)) in self.targets.iter().enumerate() {
-            let value = self.table.value(signal, t);
-            match kind {
-                PortType::Real => self.reals[slot] = value,
-                // Whole and in range: checked when the file was read.
-                PortType::Integer => self.integers[slot] = value as i32,
-                PortType::Boolean => self.booleans[slot] = value != 0.0,
-            }
-        }
-        instance.set_real(&self.real_refs, &self.reals)?;
-        instance.set_integer(&self.integer_refs, &self.integers)?;
-        instance.set_boolean(&self.boolean_refs, &self.booleans)
-    }
+/// The input file as a participant, its columns typed by the FMU inputs they drive.
+fn input_source(system: &System, fmu: &str, path: &std::path::Path) -> anyhow::Result<TableSource> {
+    let ports = system
+        .index_of(fmu)
+        .map(|i| system.participants()[i].ports())
+        .unwrap_or_default();
+    let kind_of = |name: &str| {
+        ports
+            .iter()
+            .find(|p| p.direction == Direction::Input && p.name == name)
+            .map(|p| p.kind)
+    };
+    let table = InputTable::read(path, kind_of)?;
+    Ok(TableSource::new(INPUTS, table))
 }
 
-/// Sets `--start-values NAME VALUE ...` before initialisation, each parsed as its variable's type.
+/// Sets `--start-values NAME VALUE ...` before initialisation, each read as its variable's type
+/// asks (an enumeration also by item name).
 fn apply_start_values(
-    instance: &mut FmuInstance,
-    md: &ModelDescription,
+    instance: &mut dyn Participant,
+    fmu: &str,
     pairs: &[String],
 ) -> anyhow::Result<()> {
     if !pairs.len().is_multiple_of(2) {
@@ -384,86 +283,16 @@ fn apply_start_values(
     }
     for pair in pairs.chunks_exact(2) {
         let (name, text) = (&pair[0], &pair[1]);
-        let variable = md
-            .variable_by_name(name)
+        let port = instance
+            .ports()
+            .iter()
+            .position(|p| &p.name == name)
             .with_context(|| no_variable(name))?;
-        let vr = [variable.value_reference];
-        let bad = || {
-            format!(
-                "start value {text:?} for {name:?} is not a valid {}",
-                variable.value_type()
-            )
-        };
-        match variable.value_type() {
-            ValueType::Real => {
-                let value: f64 = text.trim().parse().with_context(bad)?;
-                instance.set_real(&vr, &[value])?;
-            }
-            ValueType::Integer | ValueType::Enumeration => {
-                let value: i32 = text.trim().parse().with_context(bad)?;
-                instance.set_integer(&vr, &[value])?;
-            }
-            ValueType::Boolean => {
-                let value = match text.trim() {
-                    "1" | "true" | "True" => true,
-                    "0" | "false" | "False" => false,
-                    _ => bail!(bad()),
-                };
-                instance.set_boolean(&vr, &[value])?;
-            }
-            ValueType::String => instance.set_string(&vr, &[text.as_str()])?,
-        }
+        let value = StartValue::Word(text.clone());
+        set_start_value(instance, port, name, &value)
+            .with_context(|| format!("start value {text:?} for {name:?} of {fmu}"))?;
     }
     Ok(())
-}
-
-/// The stepping loop; returns what was done, or the first error (the CSV keeps every row so far).
-fn run_loop(
-    instance: &mut FmuInstance,
-    settings: &Settings,
-    outputs: &mut Outputs,
-    mut inputs: Option<&mut Inputs>,
-    csv: &mut Csv,
-) -> anyhow::Result<Summary> {
-    if let Some(inputs) = inputs.as_deref_mut() {
-        inputs.apply(instance, settings.start)?;
-    }
-    instance.initialize(settings.start, Some(settings.stop))?;
-    let mut summary = Summary {
-        start: settings.start,
-        end: settings.start,
-        step_size: settings.step,
-        steps: 0,
-        rows: 0,
-        discarded: false,
-        wall: Duration::ZERO,
-        cpu: None,
-    };
-    let mut progress = Progress::new(settings);
-    for n in 0..=settings.steps {
-        let t = settings.time(n);
-        summary.end = t;
-        if let Some(inputs) = inputs.as_deref_mut() {
-            inputs.apply(instance, t)?;
-        }
-        if n.is_multiple_of(settings.every) || n == settings.steps {
-            outputs.read(instance)?;
-            csv.row(t, outputs)?;
-            summary.rows += 1;
-        }
-        if n == settings.steps {
-            break;
-        }
-        match instance.do_step(t, settings.step_from(n))? {
-            StepOutcome::Completed => summary.steps += 1,
-            StepOutcome::Discarded => {
-                summary.discarded = true;
-                break;
-            }
-        }
-        progress.tick(n, t);
-    }
-    Ok(summary)
 }
 
 /// Progress on standard error every few seconds of wall time, for long runs.
@@ -473,67 +302,40 @@ struct Progress {
     stop: f64,
 }
 
-impl Progress {
-    const EVERY: Duration = Duration::from_secs(3);
-
-    fn new(settings: &Settings) -> Self {
+impl Default for Progress {
+    fn default() -> Self {
         Self {
             last: Instant::now(),
-            start: settings.start,
-            stop: settings.stop,
+            start: 0.0,
+            stop: 0.0,
         }
     }
+}
 
-    fn tick(&mut self, n: u64, t: f64) {
+impl Observer for Progress {
+    fn wants(&self) -> algorithm::Wanted {
+        algorithm::Wanted::Only(Vec::new())
+    }
+
+    fn samples(&self, _step: u64) -> bool {
+        false
+    }
+
+    fn started(&mut self, _layout: &Layout, info: &RunInfo) -> Result<(), ObserverError> {
+        self.start = info.start;
+        self.stop = info.stop;
+        self.last = Instant::now();
+        Ok(())
+    }
+
+    fn observed(&mut self, step: u64, t: f64, _values: &Values) -> Result<(), ObserverError> {
         // Reading the clock costs; look at it every 4096 steps only.
-        if !n.is_multiple_of(4096) || self.last.elapsed() < Self::EVERY {
-            return;
+        if !step.is_multiple_of(4096) || self.last.elapsed() < Duration::from_secs(3) {
+            return Ok(());
         }
         self.last = Instant::now();
         let percent = 100.0 * (t - self.start) / (self.stop - self.start);
         crate::eprintln_or_drop!("qcar: {percent:.0} % (t = {t} s of {} s)", self.stop);
-    }
-}
-
-/// The result CSV as fmpy writes it (the format of `results::csv`, which `qcar run` writes too),
-/// to a file or standard output.
-struct Csv {
-    out: CsvFile<Box<dyn Write>>,
-    target: String,
-}
-
-impl Csv {
-    fn create(path: Option<&Path>, outputs: &Outputs) -> anyhow::Result<Self> {
-        let (writer, target): (Box<dyn Write>, String) = match path {
-            Some(path) => {
-                let file = File::create(path)
-                    .with_context(|| format!("cannot create {}", path.display()))?;
-                (Box::new(file), path.display().to_string())
-            }
-            None => (Box::new(io::stdout()), "standard output".to_owned()),
-        };
-        let mut csv = Self {
-            out: CsvFile::new(writer),
-            target,
-        };
-        let columns = outputs.names.iter().zip(&outputs.columns);
-        let columns = columns.map(|(name, &(kind, slot))| (name.as_str(), Cell { kind, slot }));
-        csv.out.header(columns).with_context(|| csv.context())?;
-        Ok(csv)
-    }
-
-    fn context(&self) -> String {
-        format!("cannot write {}", self.target)
-    }
-
-    fn row(&mut self, time: f64, outputs: &Outputs) -> anyhow::Result<()> {
-        let written = self
-            .out
-            .row(time, &outputs.reals, &outputs.integers, &outputs.booleans);
-        written.with_context(|| self.context())
-    }
-
-    fn finish(&mut self) -> anyhow::Result<()> {
-        self.out.flush().with_context(|| self.context())
+        Ok(())
     }
 }

@@ -19,10 +19,8 @@ use crate::metrics::{Columns, RunMetrics, StepWindow, Trace, TraceRecorder};
 use crate::plot::{Figure, Series};
 use crate::report::{self, Detection, ReportRun};
 use engine::algorithm::{self, Observer};
-use engine::experiment::{Assembled, Experiment, FmuSpec};
-use engine::importer::Fmu;
-use engine::importer::instance::InstanceOptions;
-use engine::participant::Participant;
+use engine::experiment::{Assembled, Environment, Experiment};
+use engine::loader::{FmuLoader, Loader};
 use engine::results::CsvWriter;
 
 /// Arguments of `qcar thesis`.
@@ -48,6 +46,16 @@ pub struct Args {
 pub struct Fmus {
     pub plant: PathBuf,
     pub controller: PathBuf,
+}
+
+impl Fmus {
+    /// A loader that gives `plant` and `controller` these FMUs, each unpacked once for all
+    /// runs.
+    pub fn loader(&self) -> Loader {
+        Loader::default()
+            .with_override("plant", &self.plant)
+            .with_override("controller", &self.controller)
+    }
 }
 
 /// One run of an experiment: its experiment file and what it shows.
@@ -250,17 +258,17 @@ pub fn locate_fmus(plant: Option<&Path>, controller: Option<&Path>) -> anyhow::R
     })
 }
 
-/// Runs `experiment` with `fmus` in place of its FMU paths, recording its output variables
-/// at every output point in memory and, if `csv` is given, in that file.
+/// Runs `experiment` with the FMUs of `fmus` (see [`Fmus::loader`]), recording its output
+/// variables at every output point in memory and, if `csv` is given, in that file.
 pub fn run_experiment(
     experiment: &Experiment,
-    fmus: &Fmus,
+    fmus: &dyn FmuLoader,
     csv: Option<&Path>,
 ) -> anyhow::Result<Trace> {
     let Assembled {
         mut system,
         settings,
-    } = experiment.assemble(|spec| load(spec, fmus))?;
+    } = experiment.assemble(&Environment::new(fmus))?;
     algorithm::prepare(&system, &settings)?;
     let mut recorder = TraceRecorder::new(experiment.recorded(), experiment.output_interval);
     let summary = match csv {
@@ -278,19 +286,6 @@ pub fn run_experiment(
     Ok(recorder.into_trace())
 }
 
-fn load(spec: &FmuSpec, fmus: &Fmus) -> Result<Box<dyn Participant>, String> {
-    let path = match spec.name.as_str() {
-        "plant" => &fmus.plant,
-        "controller" => &fmus.controller,
-        _ => &spec.path,
-    };
-    let fmu = Fmu::open(path).map_err(|e| e.to_string())?;
-    let instance = fmu
-        .instantiate(&spec.name, &InstanceOptions::default())
-        .map_err(|e| e.to_string())?;
-    Ok(Box::new(instance))
-}
-
 /// A finished run: its trace and metrics.
 #[derive(Debug, Clone)]
 pub struct RunResult {
@@ -304,7 +299,7 @@ pub struct RunResult {
 /// Runs `def`, writing its CSV into `out_dir` if given.
 pub fn run_one(
     def: &'static RunDef,
-    fmus: &Fmus,
+    fmus: &dyn FmuLoader,
     out_dir: Option<&Path>,
 ) -> anyhow::Result<RunResult> {
     let experiment = experiment(def)?;
@@ -330,6 +325,7 @@ pub fn run_all(
     jobs: usize,
     out_dir: Option<&Path>,
 ) -> anyhow::Result<Vec<RunResult>> {
+    let loader = fmus.loader();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<anyhow::Result<RunResult>>>> =
@@ -340,7 +336,7 @@ pub fn run_all(
                 loop {
                     let index = next.fetch_add(1, Ordering::SeqCst);
                     let Some(def) = defs.get(index) else { break };
-                    let result = run_one(def, fmus, out_dir);
+                    let result = run_one(def, &loader, out_dir);
                     let count = done.fetch_add(1, Ordering::SeqCst) + 1;
                     progress(count, defs.len(), def, &result);
                     if let Ok(mut slots) = results.lock() {

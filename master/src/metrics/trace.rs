@@ -109,6 +109,8 @@ impl Trace {
 pub struct TraceRecorder {
     selection: Vec<String>,
     interval: u64,
+    /// The index of the last point, which is always recorded.
+    last: u64,
     columns: Vec<Column>,
     trace: Trace,
     row: Vec<f64>,
@@ -121,6 +123,7 @@ impl TraceRecorder {
         Self {
             selection,
             interval: interval.max(1),
+            last: 0,
             columns: Vec::new(),
             trace: Trace::default(),
             row: Vec::new(),
@@ -142,26 +145,20 @@ impl Observer for TraceRecorder {
         }
     }
 
-    fn started(&mut self, layout: &Layout, _info: &RunInfo) -> Result<(), ObserverError> {
-        self.columns = if self.selection.is_empty() {
-            layout.columns.clone()
-        } else {
-            self.selection
-                .iter()
-                .map(|name| {
-                    layout.find(name).cloned().ok_or_else(|| {
-                        ObserverError::Other(format!("cannot record `{name}`: no such output"))
-                    })
-                })
-                .collect::<Result<_, _>>()?
-        };
+    fn started(&mut self, layout: &Layout, info: &RunInfo) -> Result<(), ObserverError> {
+        self.last = info.steps;
+        self.columns = layout.select(&self.selection)?;
         let names = self.columns.iter().map(|c| c.name.clone()).collect();
         self.trace = Trace::with_names(names);
         Ok(())
     }
 
+    fn samples(&self, step: u64) -> bool {
+        step.is_multiple_of(self.interval) || step == self.last
+    }
+
     fn observed(&mut self, step: u64, time: f64, values: &Values) -> Result<(), ObserverError> {
-        if !step.is_multiple_of(self.interval) {
+        if !self.samples(step) {
             return Ok(());
         }
         self.row.clear();
@@ -170,6 +167,8 @@ impl Observer for TraceRecorder {
                 PortType::Real => values.reals[column.slot],
                 PortType::Integer => f64::from(values.integers[column.slot]),
                 PortType::Boolean => f64::from(u8::from(values.booleans[column.slot])),
+                // Strings have no slot.
+                PortType::String => f64::NAN,
             });
         }
         self.trace.push(time, &self.row);

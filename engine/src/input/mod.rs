@@ -13,6 +13,10 @@ use thiserror::Error;
 
 use crate::participant::PortType;
 
+mod source;
+
+pub use source::TableSource;
+
 /// Times closer than this (relative to their magnitude, at least absolute 1) count as the same
 /// time when looking up a row, so a step computed as `start + n*h` that lands a rounding error
 /// before a jump still sees the jump.
@@ -249,6 +253,7 @@ fn parse_value(field: &str, kind: PortType) -> Result<f64, String> {
             "0" | "false" | "False" => Ok(0.0),
             _ => Err(format!("{field:?} is not a Boolean (0, 1, true or false)")),
         },
+        PortType::String => Err("String inputs cannot be read from an input file".to_owned()),
     }
 }
 

@@ -15,6 +15,7 @@
 mod iso8608;
 mod table;
 
+use serde::Deserialize;
 use thiserror::Error;
 
 use crate::participant::StepOutcome;
@@ -37,7 +38,8 @@ pub enum RoadError {
 }
 
 /// A change of the road height at an instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Step {
     /// When, in s.
     pub time: f64,
@@ -45,11 +47,13 @@ pub struct Step {
     pub height: f64,
 }
 
-/// The shape of a road as a function of time.
-#[derive(Debug, Clone, PartialEq)]
+/// The shape of a road as a function of time. In a file it is a table tagged on `kind`:
+/// `kind = "steps"`, `steps = [{ time = 1.0, height = 0.1 }]`, and so on for each variant.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Profile {
     /// Steps, each adding its change from its time on.
-    Steps(Vec<Step>),
+    Steps { steps: Vec<Step> },
     /// A linear rise of `height` m over `duration` s from `start` s, then level.
     Ramp {
         start: f64,
@@ -70,8 +74,10 @@ pub enum Profile {
         depth: f64,
     },
     /// Samples interpolated linearly, by time or by distance at a speed.
+    #[serde(rename = "csv")]
     Table(Table),
     /// An ISO 8608 random road.
+    #[serde(rename = "iso8608")]
     Random(RandomRoad),
 }
 
@@ -102,7 +108,7 @@ impl Profile {
             }
         };
         match self {
-            Profile::Steps(steps) => steps.iter().try_for_each(|s| {
+            Profile::Steps { steps } => steps.iter().try_for_each(|s| {
                 finite("a step's time (s)", s.time)?;
                 finite("a step's height (m)", s.height)
             }),
@@ -132,7 +138,7 @@ impl Profile {
     /// Height in m at `time` s.
     pub fn height(&self, time: f64) -> f64 {
         match self {
-            Profile::Steps(steps) => steps
+            Profile::Steps { steps } => steps
                 .iter()
                 .filter(|s| reached(time, s.time))
                 .fold(0.0, |sum, s| sum + s.height),
@@ -168,7 +174,7 @@ impl Profile {
     #[inline(never)]
     pub fn rate(&self, time: f64) -> f64 {
         match self {
-            Profile::Steps(_) | Profile::Pothole { .. } => 0.0,
+            Profile::Steps { .. } | Profile::Pothole { .. } => 0.0,
             Profile::Ramp {
                 start,
                 duration,

@@ -1,0 +1,7 @@
+//! The kinds of participant an experiment file can name (`kind = "..."`), one module each: the
+//! spec its table deserializes into and how it builds the participant. They are listed in
+//! [`crate::experiment::Registry::standard`].
+
+pub mod fmu;
+pub mod road;
+pub mod table;

@@ -1,0 +1,115 @@
+//! The one way FMUs are opened, unpacked and instantiated, for every command: each archive is
+//! unpacked once however many instances and runs use it (a sweep's thousand runs, the thesis's
+//! eighteen), its validation warnings are reported once, and every instance is made with the
+//! same options.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, PoisonError};
+
+use crate::importer::{Fmu, ImportError, InstanceOptions};
+use crate::participant::Participant;
+
+/// Where the `fmu` kind gets its participants: the importer ([`Loader`]), or mocks in tests.
+pub trait FmuLoader: Sync {
+    /// An instance named `instance` of the FMU at `path`.
+    fn load(&self, instance: &str, path: &Path) -> Result<Box<dyn Participant>, String>;
+}
+
+/// Any function of (instance, path) is a loader, so tests can stand mocks in for FMUs.
+impl<F> FmuLoader for F
+where
+    F: Fn(&str, &Path) -> Result<Box<dyn Participant>, String> + Sync,
+{
+    fn load(&self, instance: &str, path: &Path) -> Result<Box<dyn Participant>, String> {
+        self(instance, path)
+    }
+}
+
+/// Receives the validation warnings of each FMU opened (once per FMU).
+pub type WarningSink = dyn Fn(&Path, &str) + Send + Sync;
+
+/// The importer as an [`FmuLoader`], with a cache of opened FMUs shared by all threads.
+pub struct Loader {
+    options: InstanceOptions,
+    /// Instance name -> the FMU to use instead of the path the file gives.
+    overrides: Vec<(String, PathBuf)>,
+    opened: Mutex<Vec<(PathBuf, Arc<Fmu>)>>,
+    warn: Box<WarningSink>,
+}
+
+impl Default for Loader {
+    fn default() -> Self {
+        Self::new(InstanceOptions::default())
+    }
+}
+
+impl std::fmt::Debug for Loader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Loader")
+            .field("options", &self.options)
+            .field("overrides", &self.overrides)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Loader {
+    /// Instances made with `options`; warnings go to standard error.
+    pub fn new(options: InstanceOptions) -> Self {
+        Self {
+            options,
+            overrides: Vec::new(),
+            opened: Mutex::new(Vec::new()),
+            warn: Box::new(|path, warning| {
+                crate::eprintln_or_drop!("warning: {}: {warning}", path.display());
+            }),
+        }
+    }
+
+    /// Sends each FMU's validation warnings to `warn` instead of standard error.
+    pub fn with_warnings(mut self, warn: impl Fn(&Path, &str) + Send + Sync + 'static) -> Self {
+        self.warn = Box::new(warn);
+        self
+    }
+
+    /// Uses the FMU at `path` for the instance `instance`, whatever the experiment says (the
+    /// thesis's `--plant` and `--controller`).
+    pub fn with_override(mut self, instance: &str, path: &Path) -> Self {
+        self.overrides
+            .push((instance.to_owned(), path.to_path_buf()));
+        self
+    }
+
+    /// The FMU at `path`, opened (unpacked, read, validated) on first use.
+    pub fn open(&self, path: &Path) -> Result<Arc<Fmu>, ImportError> {
+        let mut opened = self.opened.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((_, fmu)) = opened.iter().find(|(p, _)| p == path) {
+            return Ok(fmu.clone());
+        }
+        let fmu = Arc::new(Fmu::open(path)?);
+        for warning in fmu.warnings() {
+            (self.warn)(path, &warning.to_string());
+        }
+        opened.push((path.to_path_buf(), fmu.clone()));
+        Ok(fmu)
+    }
+
+    /// The path used for `instance`: its override, else `path`.
+    pub fn path_for<'a>(&'a self, instance: &str, path: &'a Path) -> &'a Path {
+        self.overrides
+            .iter()
+            .find(|(name, _)| name == instance)
+            .map_or(path, |(_, p)| p.as_path())
+    }
+}
+
+impl FmuLoader for Loader {
+    fn load(&self, instance: &str, path: &Path) -> Result<Box<dyn Participant>, String> {
+        let fmu = self
+            .open(self.path_for(instance, path))
+            .map_err(|e| e.to_string())?;
+        let instance = fmu
+            .instantiate(instance, &self.options)
+            .map_err(|e| e.to_string())?;
+        Ok(Box::new(instance))
+    }
+}
