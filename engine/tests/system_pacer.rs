@@ -1,5 +1,6 @@
 //! The real-time pacer on a fake clock: deadlines are absolute, so a late point does not delay
 //! the ones after it, and the statistics say how late each point started.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers outside #[test]
 
 mod system_mocks;
 
