@@ -30,7 +30,6 @@ pub mod crosscheck;
 pub mod experiment;
 pub mod importer;
 pub mod input;
-pub mod kinds;
 pub mod loader;
 pub mod pacer;
 pub mod participant;

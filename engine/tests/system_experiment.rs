@@ -7,9 +7,9 @@ mod system_mocks;
 use std::path::Path;
 
 use engine::algorithm::{self, Method};
+use engine::experiment::kinds::fmu::FmuSpec;
+use engine::experiment::kinds::road::RoadSpec;
 use engine::experiment::{Environment, ErrorKind, Experiment, ExperimentError};
-use engine::kinds::fmu::FmuSpec;
-use engine::kinds::road::RoadSpec;
 use engine::participant::{Direction, Participant, Port, PortType};
 use system_mocks::{Collect, Mock, first_order, port};
 

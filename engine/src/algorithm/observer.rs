@@ -4,7 +4,7 @@
 
 use thiserror::Error;
 
-use super::values::{Layout, Values};
+use super::values::{Layout, NoSuchColumn, Values};
 
 /// What an observer knows about the run before it starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +30,12 @@ pub enum ObserverError {
     },
     #[error("{0}")]
     Other(String),
+}
+
+impl From<NoSuchColumn> for ObserverError {
+    fn from(error: NoSuchColumn) -> Self {
+        Self::Other(error.to_string())
+    }
 }
 
 /// The outputs an observer reads: the master reads only these and the connected ones, since

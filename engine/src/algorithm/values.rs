@@ -1,7 +1,8 @@
 //! The master's copy of every output, read once per communication point and shared by the
 //! transfers and the observers, so recording costs no extra call into a participant.
 
-use super::observer::ObserverError;
+use thiserror::Error;
+
 use crate::participant::PortType;
 use crate::system::PortId;
 
@@ -12,6 +13,11 @@ pub struct Values {
     pub integers: Vec<i32>,
     pub booleans: Vec<bool>,
 }
+
+/// A name that is no column of the layout.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("cannot record `{0}`: no such output")]
+pub struct NoSuchColumn(pub String);
 
 /// Where one output lives in `Values`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -40,16 +46,15 @@ impl Layout {
     }
 
     /// The columns of `names` in that order, or every column if `names` is empty.
-    pub fn select(&self, names: &[String]) -> Result<Vec<Column>, ObserverError> {
+    pub fn select(&self, names: &[String]) -> Result<Vec<Column>, NoSuchColumn> {
         if names.is_empty() {
             return Ok(self.columns.clone());
         }
         names
             .iter()
             .map(|name| {
-                self.find(name).cloned().ok_or_else(|| {
-                    ObserverError::Other(format!("cannot record `{name}`: no such output"))
-                })
+                let column = self.find(name).cloned();
+                column.ok_or_else(|| NoSuchColumn(name.clone()))
             })
             .collect()
     }

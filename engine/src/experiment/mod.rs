@@ -34,6 +34,7 @@
 //! ports. Every error names the file, the line of the offending entry and the name involved.
 
 mod error;
+pub mod kinds;
 mod reader;
 mod registry;
 mod spec;

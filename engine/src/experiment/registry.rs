@@ -3,8 +3,8 @@
 
 use std::sync::Arc;
 
+use super::kinds;
 use super::spec::{ParticipantSpec, SpecError, SpecTable};
-use crate::kinds;
 
 /// Reads a kind's own keys of a participant table into its spec.
 pub type ReadSpec = fn(&mut SpecTable) -> Result<Arc<dyn ParticipantSpec>, SpecError>;

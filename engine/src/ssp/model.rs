@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use crate::algorithm::Method;
 use std::path::Path;
 
+use crate::experiment::kinds::fmu::FmuSpec;
+use crate::experiment::kinds::road::RoadSpec;
 use crate::experiment::{Entry, Environment, Experiment, StartValue};
 use crate::importer::Fmu;
-use crate::kinds::fmu::FmuSpec;
-use crate::kinds::road::RoadSpec;
 use crate::participant::{Direction, Participant, PortType};
 use crate::road::Road;
 use crate::system::{PortId, System};

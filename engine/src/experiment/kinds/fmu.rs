@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
-use crate::experiment::{Environment, ParticipantSpec, SpecError, SpecTable};
+use super::super::spec::{Environment, ParticipantSpec, SpecError, SpecTable};
 use crate::participant::Participant;
 
 /// An FMU participant: the archive (or unpacked folder) to instantiate.

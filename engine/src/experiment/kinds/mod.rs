@@ -1,6 +1,6 @@
 //! The kinds of participant an experiment file can name (`kind = "..."`), one module each: the
 //! spec its table deserializes into and how it builds the participant. They are listed in
-//! [`crate::experiment::Registry::standard`].
+//! [`super::Registry::standard`].
 
 pub mod fmu;
 pub mod road;

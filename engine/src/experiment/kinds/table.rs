@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
-use crate::experiment::{Environment, ParticipantSpec, SpecError, SpecTable};
+use super::super::spec::{Environment, ParticipantSpec, SpecError, SpecTable};
 use crate::input::{InputTable, TableSource};
 use crate::participant::{Participant, PortType};
 
