@@ -134,6 +134,12 @@ pub trait Participant {
         None
     }
 
+    /// The time of the communication point whose exchanges come next, from the grid (t0 + n*h,
+    /// never accumulated), told before them at every point after the first. Sources that are
+    /// functions of time (an input table) sample there, as fmpy samples its inputs; an FMU
+    /// keeps its own clock, `time + step` of its last step, as FMI has it.
+    fn communication_point(&mut self, _time: f64) {}
+
     /// Advance from `time` to `time + step`.
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError>;
 

@@ -212,6 +212,11 @@ impl Run<'_> {
     ) -> Result<(), RunError> {
         let time = self.grid.time(n);
         let participants = system.participants_mut();
+        for (i, p) in participants.iter_mut().enumerate() {
+            if self.due(i, n) {
+                p.communication_point(time);
+            }
+        }
         for stage in plan.stages.iter_mut() {
             if !self.due(stage.participant, n) || (stage.record_only && !sampled) {
                 continue;

@@ -11,7 +11,7 @@ pub struct TableSource {
     name: String,
     table: InputTable,
     ports: Vec<Port>,
-    /// The time of the current communication point, as the FMUs count it (start + steps).
+    /// The time of the current communication point, from the grid.
     time: f64,
 }
 
@@ -109,6 +109,10 @@ impl Participant for TableSource {
 
     fn get_boolean(&mut self, refs: &[u32], values: &mut [bool]) -> Result<(), ParticipantError> {
         self.read(PortType::Boolean, refs, values, |v| v != 0.0)
+    }
+
+    fn communication_point(&mut self, time: f64) {
+        self.time = time;
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError> {

@@ -297,6 +297,9 @@ impl Participant for Road {
         self.refuse_any(PortType::Boolean, refs)
     }
 
+    /// The road keeps the FMUs' clock, `time + step`, rather than the grid's time of the next
+    /// point (which an input table samples): the two differ by an ulp now and then, and the
+    /// results of every experiment so far are defined on this clock.
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError> {
         self.time = time + step;
         Ok(StepOutcome::Completed)
