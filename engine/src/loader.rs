@@ -25,12 +25,14 @@ where
     }
 }
 
-/// Receives the validation warnings of each FMU opened (once per FMU).
+/// Receives the validation warnings of each FMU opened (once per FMU, one line per rule).
 pub type WarningSink = dyn Fn(&Path, &str) + Send + Sync;
 
 /// The importer as an [`FmuLoader`], with a cache of opened FMUs shared by all threads.
 pub struct Loader {
     options: InstanceOptions,
+    /// Refuse every validation error (`--strict`), instead of only those that stop a run.
+    strict: bool,
     /// Instance name -> the FMU to use instead of the path the file gives.
     overrides: Vec<(String, PathBuf)>,
     opened: Mutex<Vec<(PathBuf, Arc<Fmu>)>>,
@@ -57,10 +59,11 @@ impl Loader {
     pub fn new(options: InstanceOptions) -> Self {
         Self {
             options,
+            strict: false,
             overrides: Vec::new(),
             opened: Mutex::new(Vec::new()),
             warn: Box::new(|path, warning| {
-                crate::eprintln_or_drop!("warning: {}: {warning}", path.display());
+                crate::eprintln_or_drop!("{warning} ({})", path.display());
             }),
         }
     }
@@ -68,6 +71,13 @@ impl Loader {
     /// Sends each FMU's validation warnings to `warn` instead of standard error.
     pub fn with_warnings(mut self, warn: impl Fn(&Path, &str) + Send + Sync + 'static) -> Self {
         self.warn = Box::new(warn);
+        self
+    }
+
+    /// Refuses FMUs whose model description breaks any rule, as `qcar validate` grades them
+    /// (by default only findings that make a run impossible refuse; the rest are warnings).
+    pub fn strict(mut self, strict: bool) -> Self {
+        self.strict = strict;
         self
     }
 
@@ -85,9 +95,10 @@ impl Loader {
         if let Some((_, fmu)) = opened.iter().find(|(p, _)| p == path) {
             return Ok(fmu.clone());
         }
-        let fmu = Arc::new(Fmu::open(path)?);
-        for warning in fmu.warnings() {
-            (self.warn)(path, &warning.to_string());
+        let fmu = Fmu::open(path)?;
+        let fmu = Arc::new(if self.strict { fmu } else { fmu.lenient() });
+        for line in fmu.warning_lines() {
+            (self.warn)(path, &line);
         }
         opened.push((path.to_path_buf(), fmu.clone()));
         Ok(fmu)

@@ -1,13 +1,15 @@
 //! `qcar`: import FMI 2.0 Co-Simulation FMUs, couple them and run experiments.
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use master::cli;
+use master::cli::exit;
 
 #[derive(Debug, Parser)]
 #[command(
     name = "qcar",
     version,
-    about = "FMI 2.0 co-simulation master for quarter-car experiments"
+    about = "FMI 2.0 co-simulation master for quarter-car experiments",
+    after_help = exit::HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -32,8 +34,34 @@ enum Command {
     ExportSsp(cli::export_ssp::Args),
 }
 
+/// The command line, every subcommand taking negative numbers as values (`--start-values kb
+/// -15000`, `--r -1`), as fmpy does.
+fn parse() -> Result<Cli, clap::Error> {
+    let mut command = Cli::command().allow_negative_numbers(true);
+    let names: Vec<String> = command
+        .get_subcommands()
+        .map(|s| s.get_name().to_owned())
+        .collect();
+    for name in names {
+        command = command.mut_subcommand(name, |s| {
+            let s = s.allow_negative_numbers(true).after_help(exit::HELP);
+            let nested: Vec<String> = s
+                .get_subcommands()
+                .map(|n| n.get_name().to_owned())
+                .collect();
+            nested.into_iter().fold(s, |s, n| {
+                s.mut_subcommand(n, |n| n.allow_negative_numbers(true))
+            })
+        });
+    }
+    Cli::from_arg_matches(&command.try_get_matches()?)
+}
+
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse() {
+        Ok(cli) => cli,
+        Err(error) => return exit::usage(&error),
+    };
     let result = match &cli.command {
         Command::Info(args) => cli::info::run(args),
         Command::Validate(args) => cli::validate::run(args),
@@ -44,14 +72,18 @@ fn main() -> std::process::ExitCode {
         Command::ExportSsp(args) => cli::export_ssp::run(args),
     };
     match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(()) => std::process::ExitCode::from(exit::OK),
+        Err(error) if error.downcast_ref::<cli::Interrupted>().is_some() => {
+            master::eprintln_or_drop!("qcar: {error}");
+            std::process::ExitCode::from(exit::INTERRUPTED)
+        }
         Err(error) if error.downcast_ref::<cli::EndedEarly>().is_some() => {
             master::eprintln_or_drop!("qcar: {error}");
-            std::process::ExitCode::from(2)
+            std::process::ExitCode::from(exit::ENDED_EARLY)
         }
         Err(error) => {
             master::eprintln_or_drop!("error: {}", chain(&error));
-            std::process::ExitCode::FAILURE
+            std::process::ExitCode::from(exit::ERROR)
         }
     }
 }

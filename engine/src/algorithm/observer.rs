@@ -30,6 +30,9 @@ pub enum ObserverError {
     },
     #[error("{0}")]
     Other(String),
+    /// The user asked the run to stop (Ctrl-C): not a failure of the run itself.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl From<NoSuchColumn> for ObserverError {

@@ -9,6 +9,7 @@ use modeldesc::{CoSimulation, ModelDescription, Problem, Severity};
 
 use super::archive::Unpacked;
 use super::error::ImportError;
+use super::findings;
 use super::instance::{FmuInstance, InstanceOptions, InstanceSpec};
 use super::library::{Capabilities, Fmi2Library};
 use super::ports;
@@ -98,6 +99,23 @@ impl Fmu {
         self.problems
             .iter()
             .filter(|p| p.severity == Severity::Warning)
+    }
+
+    /// The warnings as lines to show, one per rule (see [`findings::summarize`]).
+    pub fn warning_lines(&self) -> Vec<String> {
+        findings::summarize(self.warnings())
+    }
+
+    /// Grades the findings for a run, as other tools do: only those that make a run impossible
+    /// stay errors (see [`findings::blocks_a_run`]); the others become warnings.
+    pub fn lenient(mut self) -> Self {
+        let md = &self.description;
+        for problem in &mut self.problems {
+            if problem.severity == Severity::Error && !findings::blocks_a_run(problem, md) {
+                problem.severity = Severity::Warning;
+            }
+        }
+        self
     }
 
     /// Fails, listing every error, if validation found any.

@@ -30,6 +30,7 @@ pub mod abi;
 pub mod archive;
 mod deferred;
 pub mod error;
+pub mod findings;
 pub mod fmu;
 mod foreign_box;
 pub mod instance;

@@ -2,8 +2,10 @@
 
 pub mod clock;
 pub mod design;
+pub mod exit;
 pub mod export_ssp;
 pub mod info;
+pub mod interrupt;
 pub mod run;
 pub mod simulate;
 pub mod thesis;
@@ -15,3 +17,9 @@ pub mod validate;
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct EndedEarly(pub String);
+
+/// A run stopped by Ctrl-C: the results up to the last point are complete, `qcar` exits with
+/// 130.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);

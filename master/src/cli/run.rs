@@ -32,6 +32,10 @@ pub struct Args {
     /// FACTOR times real time (default 1; 2 runs twice as fast as the clock).
     #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
     pub real_time: Option<f64>,
+    /// Refuse FMUs whose model description breaks any rule (by default only what makes the run
+    /// impossible is refused, the rest is a warning).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// Runs `qcar run`.
@@ -43,7 +47,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let Assembled {
         mut system,
         settings,
-    } = experiment.assemble(&Environment::new(&Loader::default()))?;
+    } = experiment.assemble(&Environment::new(&Loader::default().strict(args.strict)))?;
     // Settings and schedule (an algebraic loop) are checked before the results file is touched.
     algorithm::prepare(&system, &settings)?;
     let output = args
@@ -59,7 +63,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut pacer = args.real_time.map(Pacer::real_time).transpose()?;
     let started = Instant::now();
     let (result, cpu) = super::clock::cpu_time_of(|| {
-        let observers: &mut [&mut dyn Observer] = &mut [&mut writer, &mut progress];
+        let mut interrupt = super::interrupt::Interrupt;
+        let observers: &mut [&mut dyn Observer] = &mut [&mut writer, &mut progress, &mut interrupt];
         match pacer.as_mut() {
             Some(pacer) => algorithm::run_paced(&mut system, &settings, observers, pacer),
             None => algorithm::run(&mut system, &settings, observers),
@@ -88,6 +93,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .into()),
                 None => Ok(()),
             }
+        }
+        Err(error) if super::interrupt::is_interruption(&error) => {
+            let time = progress.last_time.unwrap_or(settings.start);
+            Err(super::interrupt::stopped(time, &output.display().to_string()).into())
         }
         Err(error) => Err(error).with_context(|| kept_results(&output, progress.last_time)),
     }

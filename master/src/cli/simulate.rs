@@ -67,6 +67,10 @@ pub struct Args {
     /// Ask the FMU to log its debug categories (fmi2Instantiate loggingOn).
     #[arg(long)]
     pub debug_logging: bool,
+    /// Refuse an FMU whose model description breaks any rule (by default only what makes the
+    /// run impossible is refused, the rest is a warning).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// What a finished run did.
@@ -92,10 +96,7 @@ pub struct Summary {
 /// Runs `qcar simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let summary = simulate(args)?;
-    let target = args
-        .output_file
-        .as_ref()
-        .map_or("standard output".to_owned(), |p| p.display().to_string());
+    let target = target(args);
     crate::eprintln_or_drop!(
         "qcar: simulated t = {} s to {} s in {} steps of {} s; {} rows written to {target}; \
          wall time {:.3} s{}",
@@ -130,9 +131,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
         tolerance: args.relative_tolerance,
         ..InstanceOptions::default()
     };
-    let loader = Loader::new(options.clone()).with_warnings(|path, warning| {
-        crate::eprintln_or_drop!("qcar: {}: {warning}", path.display());
-    });
+    let loader = Loader::new(options.clone()).strict(args.strict);
     let fmu = loader.open(&args.fmu)?;
     let md = fmu.description();
     let grid = Grid::new(args, md)?;
@@ -153,12 +152,23 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let settings = Settings::fixed(Method::GaussSeidel, grid.start, grid.stop, grid.step);
     algorithm::prepare(&system, &settings)?;
     let qualified = recorded.iter().map(|v| format!("{name}.{v}")).collect();
-    let (out, target) = output(args)?;
-    let mut writer = CsvWriter::new(out, target, qualified, grid.every).with_plain_names();
+    let (out, shown) = output(args)?;
+    let mut writer = CsvWriter::new(out, shown, qualified, grid.every).with_plain_names();
     let mut progress = Progress::default();
     let (result, cpu) = super::clock::cpu_time_of(|| {
-        algorithm::run(&mut system, &settings, &mut [&mut writer, &mut progress])
+        let mut interrupt = super::interrupt::Interrupt;
+        let observers: &mut [&mut dyn Observer] = &mut [&mut writer, &mut progress, &mut interrupt];
+        algorithm::run(&mut system, &settings, observers)
     });
+    if let Err(error) = &result
+        && super::interrupt::is_interruption(error)
+    {
+        let time = match error {
+            algorithm::RunError::Observer { time, .. } => *time,
+            _ => grid.start,
+        };
+        return Err(super::interrupt::stopped(time, &target(args)).into());
+    }
     let run = result.with_context(|| format!("simulating {}", args.fmu.display()))?;
     Ok(Summary {
         start: grid.start,
@@ -172,16 +182,22 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     })
 }
 
+/// What the results go to, for messages.
+fn target(args: &Args) -> String {
+    args.output_file
+        .as_ref()
+        .map_or("standard output".to_owned(), |p| p.display().to_string())
+}
+
 /// Where the CSV goes: the output file, or standard output.
 fn output(args: &Args) -> anyhow::Result<(Box<dyn Write>, String)> {
-    Ok(match &args.output_file {
-        Some(path) => {
-            let file =
-                File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-            (Box::new(file), path.display().to_string())
-        }
-        None => (Box::new(io::stdout()), "standard output".to_owned()),
-    })
+    let out: Box<dyn Write> = match &args.output_file {
+        Some(path) => Box::new(
+            File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
+        ),
+        None => Box::new(io::stdout()),
+    };
+    Ok((out, target(args)))
 }
 
 /// Start, stop, step and output interval, defaulted as fmpy does.
