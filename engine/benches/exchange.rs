@@ -96,7 +96,7 @@ fn csv_values(reals: usize) -> Vec<Vec<f64>> {
 }
 
 /// The skyhook experiment's seven columns through `results::CsvWriter`, as `qcar run` writes
-/// them (bench names start with `csv_row`: `cargo bench -p master --bench exchange -- csv_row`).
+/// them (bench names start with `csv_row`: `cargo bench -p engine --bench exchange -- csv_row`).
 fn csv_row(c: &mut Criterion) {
     let names = [
         "road.zr",
@@ -169,16 +169,22 @@ fn csv_row_simulate(c: &mut Criterion) {
     let mut csv = CsvFile::new(std::io::sink());
     csv.header(names.iter().map(String::as_str).zip(cells.iter().copied()))
         .unwrap();
-    let rows = csv_values(14);
-    let booleans = [true, true];
+    let rows: Vec<Values> = csv_values(14)
+        .into_iter()
+        .map(|reals| Values {
+            reals,
+            booleans: vec![true, true],
+            ..Values::default()
+        })
+        .collect();
     let mut step = 0u64;
     c.bench_function(
         "csv_row: time, 14 Real and 2 Boolean columns, qcar simulate's row",
         |b| {
             b.iter(|| {
                 step += 1;
-                let reals = black_box(&rows[step as usize % rows.len()]);
-                csv.row(step as f64 * 1e-3, reals, &[], &booleans).unwrap();
+                let values = black_box(&rows[step as usize % rows.len()]);
+                csv.row(step as f64 * 1e-3, values).unwrap();
             })
         },
     );

@@ -95,8 +95,7 @@ impl Loader {
         if let Some((_, fmu)) = opened.iter().find(|(p, _)| p == path) {
             return Ok(fmu.clone());
         }
-        let fmu = Fmu::open(path)?;
-        let fmu = Arc::new(if self.strict { fmu } else { fmu.lenient() });
+        let fmu = Arc::new(Fmu::open(path)?.for_run(self.strict));
         for line in fmu.warning_lines() {
             (self.warn)(path, &line);
         }

@@ -13,7 +13,8 @@ pub enum PortType {
     Real,
     Integer,
     Boolean,
-    /// Set as a start value or parameter; not exchanged between participants or recorded.
+    /// Text; exchanged and recorded like the others, but rarely, so its values are owned
+    /// strings.
     String,
 }
 
@@ -51,12 +52,15 @@ pub struct Port {
 }
 
 /// What a participant did with a requested step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepOutcome {
     /// The step was taken completely.
     Completed,
     /// The participant refused the step (FMI fmi2Discard): the run ends cleanly at the last good time.
     Discarded,
+    /// The participant ended the simulation itself, having reached `at` s (FMI fmi2Discard with
+    /// fmi2Terminated): the run ends normally there, its last point recorded.
+    Terminated { at: f64 },
 }
 
 /// An error from a participant, naming what failed so the master can report it.
@@ -118,6 +122,18 @@ pub trait Participant {
 
     /// Sets String parameters or inputs (FMI fmi2SetString); most participants have none.
     fn set_string(&mut self, refs: &[u32], _values: &[&str]) -> Result<(), ParticipantError> {
+        match refs.first() {
+            None => Ok(()),
+            Some(&reference) => Err(ParticipantError::UnknownReference {
+                participant: self.name().to_owned(),
+                kind: PortType::String,
+                reference,
+            }),
+        }
+    }
+
+    /// Reads String outputs (FMI fmi2GetString); most participants have none.
+    fn get_string(&mut self, refs: &[u32], _values: &mut [String]) -> Result<(), ParticipantError> {
         match refs.first() {
             None => Ok(()),
             Some(&reference) => Err(ParticipantError::UnknownReference {

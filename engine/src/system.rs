@@ -46,8 +46,6 @@ pub enum SystemError {
     },
     #[error("input `{0}` is connected twice")]
     InputConnectedTwice(String),
-    #[error("`{0}` is a String: String values are not exchanged between participants")]
-    StringConnection(String),
 }
 
 /// Participants and connections, ready for an algorithm.
@@ -140,9 +138,6 @@ impl System {
                 to: self.qualified_name(to),
                 to_kind: to_port.kind,
             });
-        }
-        if from_port.kind == PortType::String {
-            return Err(SystemError::StringConnection(self.qualified_name(from)));
         }
         if self.connections.iter().any(|c| c.to == to) {
             return Err(SystemError::InputConnectedTwice(self.qualified_name(to)));

@@ -167,9 +167,10 @@ fn results_are_flushed_up_to_the_failing_step() {
     let settings = Settings::fixed(Method::Jacobi, 0.0, 100.0, 0.1);
     let error = algorithm::run(&mut system, &settings, &mut [&mut writer]).unwrap_err();
     let message = error.to_string();
-    assert!(
-        message.contains("do_step of `lag` failed at t = 0.5 s"),
-        "{message}"
+    // The participant's own message names who, which call and when: it is not repeated.
+    assert_eq!(
+        message,
+        "lag: fmi2DoStep failed at t = 0.5 s with status fmi2Error: mock failure"
     );
     // Not dropped yet: the rows must be on disk because the run flushed them.
     let text = std::fs::read_to_string(&path).unwrap();

@@ -122,8 +122,17 @@ fn validate_passes_a_good_fmu_and_lists_every_error_of_a_bad_one() {
         "{report}"
     );
     assert!(text(&out.stderr).contains("error(s)"));
-    // The same FMU is refused by simulate, with the errors listed.
+    // simulate runs it with a warning per rule, as fmpy would run it ...
     let out = qcar(&["simulate", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("warning [outputs] variable \"y\"")
+            && stderr.contains("warning [initial] variable \"k\""),
+        "{stderr}"
+    );
+    // ... and refuses it with --strict, with the errors listed.
+    let out = qcar(&["simulate", bad.to_str().unwrap(), "--strict"]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = text(&out.stderr);
     assert!(

@@ -1,6 +1,8 @@
-//! `qcar simulate` against broken FMUs, one case per fault a colleague's archive can have: each
-//! ends with exit code 1 (not a signal, not a panic) and a message that names the fault and the
-//! variable or entry. The table printed by `cases_table` is the README's.
+//! `qcar simulate` against broken FMUs, one case per fault a colleague's archive can have. A
+//! fault that makes the run impossible ends it with exit code 1 (not a signal, not a panic) and
+//! a message that names the fault and the variable or entry; a broken rule that does not matter
+//! for the run is one warning line naming the rule and the variable, and the run goes on
+//! (`--strict` refuses it with exit code 1). The tables printed here are the README's.
 
 // Helpers of a test file fail loudly, like the tests themselves.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -35,6 +37,8 @@ struct Case {
     build: Build,
     /// Pieces the message must contain (the fault and the variable, entry or function).
     message: &'static [&'static str],
+    /// A finding of the validator that does not stop a run: a warning unless `--strict`.
+    finding: bool,
 }
 
 const OUTPUT: &str = r#"<ScalarVariable name="y" valueReference="4" causality="output" variability="continuous" initial="calculated">
@@ -46,6 +50,7 @@ fn cases() -> Vec<Case> {
             fault: "not a zip",
             build: Build::Raw(|_| b"this is a text file, not an archive\n".to_vec()),
             message: &["not a zip archive"],
+            finding: false,
         },
         Case {
             fault: "truncated zip",
@@ -55,31 +60,37 @@ fn cases() -> Vec<Case> {
                 bytes[..bytes.len() / 2].to_vec()
             }),
             message: &["decay.fmu is truncated or damaged"],
+            finding: false,
         },
         Case {
             fault: "entry with `..` (zip-slip)",
             build: Build::Entries(&[("../escaped.txt", b"outside")]),
             message: &["../escaped.txt"],
+            finding: false,
         },
         Case {
             fault: "entry with an absolute path",
             build: Build::Entries(&[("/tmp/qcar-robust-absolute.txt", b"outside")]),
             message: &["/tmp/qcar-robust-absolute.txt"],
+            finding: false,
         },
         Case {
             fault: "entry with backslashes",
             build: Build::Entries(&[("..\\escaped.txt", b"outside")]),
             message: &["escaped.txt", "backslashes are not allowed"],
+            finding: false,
         },
         Case {
             fault: "no modelDescription.xml",
             build: Build::Files(|f| f.xml = None),
             message: &["modelDescription.xml"],
+            finding: false,
         },
         Case {
             fault: "malformed XML",
             build: Build::Xml(&[("</ModelVariables>", "</ModelVariable>")]),
             message: &["modelDescription.xml", "line"],
+            finding: false,
         },
         Case {
             fault: "XSD: unknown attribute",
@@ -88,6 +99,7 @@ fn cases() -> Vec<Case> {
                 r#"name="k" colour="red" valueReference="2""#,
             )]),
             message: &["colour"],
+            finding: false,
         },
         Case {
             fault: "XSD: bad enumeration value",
@@ -96,16 +108,19 @@ fn cases() -> Vec<Case> {
                 r#"name="u" valueReference="3" causality="sideways""#,
             )]),
             message: &["sideways"],
+            finding: false,
         },
         Case {
             fault: "XSD: missing guid",
             build: Build::Xml(&[(r#"guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}""#, "")]),
             message: &["guid"],
+            finding: false,
         },
         Case {
             fault: "duplicate variable names",
             build: Build::Xml(&[(r#"name="fail_time""#, r#"name="k""#)]),
             message: &["\"k\""],
+            finding: true,
         },
         Case {
             fault: "duplicate value reference of one type",
@@ -114,6 +129,16 @@ fn cases() -> Vec<Case> {
                 r#"name="fail_time" valueReference="2""#,
             )]),
             message: &["fail_time"],
+            finding: true,
+        },
+        Case {
+            fault: "value reference shared by an input and an output",
+            build: Build::Xml(&[(
+                r#"name="u" valueReference="3""#,
+                r#"name="u" valueReference="4""#,
+            )]),
+            message: &["value-reference", "\"u\""],
+            finding: false,
         },
         Case {
             fault: "illegal causality/variability",
@@ -122,6 +147,7 @@ fn cases() -> Vec<Case> {
                 r#"name="k" valueReference="2" causality="parameter" variability="continuous""#,
             )]),
             message: &["\"k\""],
+            finding: true,
         },
         Case {
             fault: "illegal initial",
@@ -130,6 +156,7 @@ fn cases() -> Vec<Case> {
                 r#"variability="fixed" initial="calculated" description="decay rate""#,
             )]),
             message: &["\"k\""],
+            finding: true,
         },
         Case {
             fault: "calculated variable with a start value",
@@ -139,11 +166,13 @@ fn cases() -> Vec<Case> {
       <Real start="1"/>"#,
             )]),
             message: &["\"y\""],
+            finding: true,
         },
         Case {
             fault: "output missing from ModelStructure/Outputs",
             build: Build::Xml(&[(r#"<Unknown index="4" dependencies="3 8"/>"#, "")]),
             message: &["\"y\""],
+            finding: true,
         },
         Case {
             fault: "derivative index that does not exist",
@@ -153,6 +182,7 @@ fn cases() -> Vec<Case> {
       <Real derivative="42"/>"#,
             )]),
             message: &["42"],
+            finding: true,
         },
         Case {
             fault: "GUID does not match the binary",
@@ -161,26 +191,31 @@ fn cases() -> Vec<Case> {
                 "{00000000-0000-0000-0000-000000000000}",
             )]),
             message: &["fmi2Instantiate", "wrong GUID"],
+            finding: false,
         },
         Case {
             fault: "no binary for this platform",
             build: Build::Files(|f| f.platform = "win64"),
             message: &["binaries/linux64/decay.so", "win64"],
+            finding: false,
         },
         Case {
             fault: "binary lacks a required function",
             build: Build::Files(|f| f.library = Some(library(&["-DOMIT_CANCEL_STEP"]))),
             message: &["fmi2CancelStep"],
+            finding: false,
         },
         Case {
             fault: "fmi2DoStep returns fmi2Error",
             build: Build::Start(&["fail_mode", "1", "fail_time", "0.5"]),
             message: &["fmi2DoStep failed at t = 0.5 s with status fmi2Error"],
+            finding: false,
         },
         Case {
             fault: "fmi2DoStep returns fmi2Fatal",
             build: Build::Start(&["fail_mode", "3", "fail_time", "0.5"]),
             message: &["fmi2DoStep failed at t = 0.5 s with status fmi2Fatal"],
+            finding: false,
         },
     ]
 }
@@ -204,7 +239,7 @@ fn zip_with_extra(path: &Path, extra: &[(&str, &[u8])]) {
 }
 
 /// Builds the case's FMU in `dir` and runs `qcar simulate` on it, writing `out.csv` there.
-fn run(case: &Case, dir: &Path) -> (Output, PathBuf) {
+fn run(case: &Case, dir: &Path, strict: bool) -> (Output, PathBuf) {
     let fmu = dir.join("decay.fmu");
     let mut start: &[&str] = &[];
     match &case.build {
@@ -240,42 +275,77 @@ fn run(case: &Case, dir: &Path) -> (Output, PathBuf) {
     if !start.is_empty() {
         command.arg("--start-values").args(start);
     }
+    if strict {
+        command.arg("--strict");
+    }
     (command.output().unwrap(), csv)
 }
 
+/// One row of the README's table and what is wrong with the outcome, if anything.
+fn check(case: &Case, strict: bool, failures: &mut Vec<String>) -> String {
+    let dir = scratch("robust");
+    let (out, csv) = run(case, &dir, strict);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let shown = stderr
+        .trim()
+        .replace(dir.to_str().unwrap(), "…")
+        .replace('\n', " ⏎ ");
+    let runs = case.finding && !strict;
+    let expected = if runs { 0 } else { 1 };
+    if out.status.code() != Some(expected) {
+        failures.push(format!(
+            "{} (strict: {strict}): exit {:?}, expected {expected}\n{stderr}",
+            case.fault, out.status
+        ));
+    }
+    if stderr.contains("panicked") || stderr.contains("RUST_BACKTRACE") {
+        failures.push(format!("{}: a panic\n{stderr}", case.fault));
+    }
+    if let Some(missing) = case.message.iter().find(|m| !stderr.contains(*m)) {
+        failures.push(format!("{}: no `{missing}` in\n{stderr}", case.fault));
+    }
+    if case.finding {
+        let (grade, rows) = if strict {
+            ("error [", 0)
+        } else {
+            ("warning [", 21)
+        };
+        if !stderr.contains(grade) {
+            failures.push(format!("{}: no `{grade}` in\n{stderr}", case.fault));
+        }
+        let written = fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+        if written != rows {
+            failures.push(format!("{}: {written} rows, expected {rows}", case.fault));
+        }
+    }
+    // Nothing was written outside the extraction folder.
+    assert!(!dir.parent().unwrap().join("escaped.txt").exists());
+    assert!(!Path::new("/tmp/qcar-robust-absolute.txt").exists());
+    format!("| {} | `{shown}` |", case.fault)
+}
+
 #[test]
-fn each_broken_fmu_ends_the_run_with_exit_code_1_and_a_message_naming_the_fault() {
-    let mut table = vec![
+fn each_broken_fmu_is_refused_or_warned_about_and_named() {
+    let header = [
         "| Fault | qcar's message |".to_owned(),
         "|---|---|".to_owned(),
     ];
+    let (mut refused, mut warned) = (header.to_vec(), header.to_vec());
     let mut failures = Vec::new();
     for case in cases() {
-        let dir = scratch("robust");
-        let (out, _) = run(&case, &dir);
-        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-        let shown = stderr
-            .trim()
-            .replace(dir.to_str().unwrap(), "…")
-            .replace('\n', " ⏎ ");
-        table.push(format!("| {} | `{shown}` |", case.fault));
-        if out.status.code() != Some(1) {
-            failures.push(format!(
-                "{}: exit {:?} (a signal if None)\n{stderr}",
-                case.fault, out.status
-            ));
+        let row = check(&case, false, &mut failures);
+        if case.finding {
+            warned.push(row);
+            check(&case, true, &mut failures);
+        } else {
+            refused.push(row);
         }
-        if stderr.contains("panicked") || stderr.contains("RUST_BACKTRACE") {
-            failures.push(format!("{}: a panic\n{stderr}", case.fault));
-        }
-        if let Some(missing) = case.message.iter().find(|m| !stderr.contains(*m)) {
-            failures.push(format!("{}: no `{missing}` in\n{stderr}", case.fault));
-        }
-        // Nothing was written outside the extraction folder.
-        assert!(!dir.parent().unwrap().join("escaped.txt").exists());
-        assert!(!Path::new("/tmp/qcar-robust-absolute.txt").exists());
     }
-    eprintln!("{}", table.join("\n"));
+    eprintln!(
+        "refused:\n{}\n\nwarned:\n{}",
+        refused.join("\n"),
+        warned.join("\n")
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 

@@ -253,33 +253,73 @@ impl Run<'_> {
             if n == steps {
                 break;
             }
-            if let Some(who) = self.step(system, plan, n)? {
-                return Ok(Summary {
-                    last_step: n,
-                    end_time: time,
-                    discarded_by: Some(who),
-                });
+            match self.step(system, plan, n)? {
+                None => {}
+                Some(Stop::Discarded(who)) => {
+                    return Ok(Summary {
+                        last_step: n,
+                        end_time: time,
+                        discarded_by: Some(who),
+                        terminated_by: None,
+                    });
+                }
+                Some(Stop::Terminated(who, at)) => {
+                    self.last_point(system, plan, observers, at)?;
+                    return Ok(Summary {
+                        last_step: n + 1,
+                        end_time: at,
+                        discarded_by: None,
+                        terminated_by: Some(who),
+                    });
+                }
             }
         }
         Ok(Summary {
             last_step: steps,
             end_time: self.grid.stop,
             discarded_by: None,
+            terminated_by: None,
         })
     }
 
-    /// Steps every participant due at point `n`; returns the one that refused its step.
+    /// The point at which a participant ended the simulation: every output read and shown to
+    /// the observers as the last point, as fmpy records it.
+    fn last_point(
+        &mut self,
+        system: &mut System,
+        plan: &mut Plan,
+        observers: &mut [&mut dyn Observer],
+        at: f64,
+    ) -> Result<(), RunError> {
+        let participants = system.participants_mut();
+        for stage in plan.stages.iter_mut().filter(|s| s.is_get()) {
+            let p = &mut participants[stage.participant];
+            stage
+                .execute(p.as_mut(), &mut self.values)
+                .map_err(|(call, e)| RunError::participant(p.name(), call, at, e))?;
+        }
+        for observer in observers.iter_mut() {
+            observer
+                .observed(self.grid.steps, at, &self.values)
+                .map_err(|source| RunError::Observer { time: at, source })?;
+        }
+        Ok(())
+    }
+
+    /// Steps every participant due at point `n`; says who stopped the run, if one did.
     fn step(
         &mut self,
         system: &mut System,
         plan: &mut Plan,
         n: u64,
-    ) -> Result<Option<String>, RunError> {
+    ) -> Result<Option<Stop>, RunError> {
         let time = self.grid.time(n);
         let participants = system.participants_mut();
         if let Some(halvings) = self.rollback {
             let length = self.grid.length(n, 1);
-            return rollback::advance(participants, plan, &mut self.values, time, length, halvings);
+            let refused =
+                rollback::advance(participants, plan, &mut self.values, time, length, halvings)?;
+            return Ok(refused.map(Stop::Discarded));
         }
         for (i, p) in participants.iter_mut().enumerate() {
             if !self.due(i, n) {
@@ -289,12 +329,24 @@ impl Run<'_> {
             let outcome = p
                 .do_step(time, length)
                 .map_err(|source| RunError::participant(p.name(), "do_step", time, source))?;
-            if outcome == StepOutcome::Discarded {
-                return Ok(Some(p.name().to_owned()));
+            match outcome {
+                StepOutcome::Completed => {}
+                StepOutcome::Discarded => return Ok(Some(Stop::Discarded(p.name().to_owned()))),
+                StepOutcome::Terminated { at } => {
+                    return Ok(Some(Stop::Terminated(p.name().to_owned(), at)));
+                }
             }
         }
         Ok(None)
     }
+}
+
+/// Why a run ends before its stop time.
+enum Stop {
+    /// This participant refused its step.
+    Discarded(String),
+    /// This participant ended the simulation at this time.
+    Terminated(String, f64),
 }
 
 fn finish(observers: &mut [&mut dyn Observer]) -> Result<(), super::observer::ObserverError> {

@@ -77,6 +77,9 @@ pub struct Summary {
     pub end_time: f64,
     /// The participant that refused a step (fmi2Discard), which ended the run early.
     pub discarded_by: Option<String>,
+    /// The participant that ended the simulation itself (fmi2Terminated): the run ended
+    /// normally at `end_time`, with that point recorded as the last.
+    pub terminated_by: Option<String>,
 }
 
 /// Why a run could not start or did not finish.
@@ -86,7 +89,7 @@ pub enum RunError {
     Settings(String),
     #[error(transparent)]
     AlgebraicLoop(#[from] AlgebraicLoop),
-    #[error("{call} of `{participant}` failed at t = {time} s: {source}")]
+    #[error("{}", participant_failure(call, participant, *time, source))]
     Participant {
         participant: String,
         call: &'static str,
@@ -100,6 +103,20 @@ pub enum RunError {
         #[source]
         source: ObserverError,
     },
+}
+
+/// A participant's failure: its own message when it names the call and time already (an FMU's
+/// does), else with them.
+fn participant_failure(
+    call: &str,
+    participant: &str,
+    time: f64,
+    source: &ParticipantError,
+) -> String {
+    match source {
+        ParticipantError::Call { .. } => source.to_string(),
+        _ => format!("{call} of `{participant}` failed at t = {time} s: {source}"),
+    }
 }
 
 impl RunError {

@@ -29,18 +29,24 @@ struct SetBatch<T> {
     buffer: Vec<T>,
 }
 
-impl<T: Copy + Default> SetBatch<T> {
+impl<T: Clone + Default> SetBatch<T> {
     fn push(&mut self, reference: u32, source: usize) {
         self.refs.push(reference);
         self.sources.push(source);
         self.buffer.push(T::default());
     }
 
+    /// `clone_from`, so a String buffer keeps its allocation from one point to the next.
     fn gather(&mut self, store: &[T]) {
         for (value, &source) in self.buffer.iter_mut().zip(&self.sources) {
-            *value = store[source];
+            value.clone_from(&store[source]);
         }
     }
+}
+
+/// Strings go to `Participant::set_string` as `&str`.
+fn as_strs(buffer: &[String]) -> Vec<&str> {
+    buffer.iter().map(String::as_str).collect()
 }
 
 #[derive(Debug, Clone)]
@@ -49,11 +55,13 @@ enum Batches {
         real: GetBatch,
         integer: GetBatch,
         boolean: GetBatch,
+        string: GetBatch,
     },
     Set {
         real: SetBatch<f64>,
         integer: SetBatch<i32>,
         boolean: SetBatch<bool>,
+        string: SetBatch<String>,
     },
 }
 
@@ -87,7 +95,7 @@ impl Plan {
     /// Compiles `exchanges`; every output must be read by exactly one `Get` (as the schedules
     /// guarantee). Connected outputs are always read; the others only if `recorded` names them,
     /// in stages of their own that run only at points an observer looks at. Recorded ports that
-    /// are not outputs are read in one last stage per participant. String ports are never read.
+    /// are not outputs are read in one last stage per participant.
     pub fn compile(system: &System, exchanges: &[Exchange], recorded: &Recorded) -> Self {
         let connected: HashSet<PortId> = system.connections().iter().map(|c| c.from).collect();
         let wanted = |id: PortId| match recorded {
@@ -95,7 +103,7 @@ impl Plan {
             Recorded::Only(ports) => ports.contains(&id),
         };
         let mut slots: HashMap<PortId, (PortType, usize)> = HashMap::new();
-        let mut counts = [0usize; 3];
+        let mut counts = [0usize; 4];
         let mut stages = Vec::new();
         for exchange in exchanges {
             match exchange {
@@ -117,6 +125,7 @@ impl Plan {
                         real: SetBatch::default(),
                         integer: SetBatch::default(),
                         boolean: SetBatch::default(),
+                        string: SetBatch::default(),
                     },
                 }),
             }
@@ -148,7 +157,7 @@ fn record_non_outputs(
     system: &System,
     ports: &HashSet<PortId>,
     slots: &mut HashMap<PortId, (PortType, usize)>,
-    counts: &mut [usize; 3],
+    counts: &mut [usize; 4],
 ) -> Vec<Stage> {
     let mut others: Vec<PortId> = ports
         .iter()
@@ -172,13 +181,13 @@ fn record_non_outputs(
     stages
 }
 
-/// The value array of a type in [`Values`]; Strings have none.
-fn kind_index(kind: PortType) -> Option<usize> {
+/// The value array of a type in [`Values`].
+fn kind_index(kind: PortType) -> usize {
     match kind {
-        PortType::Real => Some(0),
-        PortType::Integer => Some(1),
-        PortType::Boolean => Some(2),
-        PortType::String => None,
+        PortType::Real => 0,
+        PortType::Integer => 1,
+        PortType::Boolean => 2,
+        PortType::String => 3,
     }
 }
 
@@ -189,10 +198,11 @@ fn compile_get(
     ports: &[PortId],
     record_only: bool,
     slots: &mut HashMap<PortId, (PortType, usize)>,
-    counts: &mut [usize; 3],
+    counts: &mut [usize; 4],
 ) -> Stage {
     let participant = ports.first().map_or(0, |id| id.participant);
     let mut batches = [
+        GetBatch::default(),
         GetBatch::default(),
         GetBatch::default(),
         GetBatch::default(),
@@ -204,14 +214,12 @@ fn compile_get(
         let Some(desc) = system.port(id) else {
             continue;
         };
-        let Some(k) = kind_index(desc.kind) else {
-            continue;
-        };
+        let k = kind_index(desc.kind);
         batches[k].refs.push(desc.reference);
         slots.insert(id, (desc.kind, counts[k]));
         counts[k] += 1;
     }
-    let [real, integer, boolean] = batches;
+    let [real, integer, boolean, string] = batches;
     Stage {
         participant,
         record_only,
@@ -219,6 +227,7 @@ fn compile_get(
             real,
             integer,
             boolean,
+            string,
         },
     }
 }
@@ -234,6 +243,7 @@ fn fill_set(
         real,
         integer,
         boolean,
+        string,
     } = &mut stage.batches
     else {
         return;
@@ -251,8 +261,7 @@ fn fill_set(
             PortType::Real => real.push(desc.reference, slot),
             PortType::Integer => integer.push(desc.reference, slot),
             PortType::Boolean => boolean.push(desc.reference, slot),
-            // Refused by `System::connect`.
-            PortType::String => {}
+            PortType::String => string.push(desc.reference, slot),
         }
     }
 }
@@ -288,12 +297,18 @@ impl Stage {
                 real,
                 integer,
                 boolean,
-            } => real.refs.is_empty() && integer.refs.is_empty() && boolean.refs.is_empty(),
+                string,
+            } => [&real.refs, &integer.refs, &boolean.refs, &string.refs]
+                .iter()
+                .all(|refs| refs.is_empty()),
             Batches::Set {
                 real,
                 integer,
                 boolean,
-            } => real.refs.is_empty() && integer.refs.is_empty() && boolean.refs.is_empty(),
+                string,
+            } => [&real.refs, &integer.refs, &boolean.refs, &string.refs]
+                .iter()
+                .all(|refs| refs.is_empty()),
         }
     }
 
@@ -308,6 +323,7 @@ impl Stage {
                 real,
                 integer,
                 boolean,
+                string,
             } => {
                 if !real.refs.is_empty() {
                     let out = &mut values.reals[real.start..real.start + real.refs.len()];
@@ -329,11 +345,19 @@ impl Stage {
                         .get_boolean(&boolean.refs, out)
                         .map_err(|e| ("get_boolean", e))?;
                 }
+                if !string.refs.is_empty() {
+                    let range = string.start..string.start + string.refs.len();
+                    let out = &mut values.strings[range];
+                    participant
+                        .get_string(&string.refs, out)
+                        .map_err(|e| ("get_string", e))?;
+                }
             }
             Batches::Set {
                 real,
                 integer,
                 boolean,
+                string,
             } => {
                 if !real.refs.is_empty() {
                     real.gather(&values.reals);
@@ -350,6 +374,11 @@ impl Stage {
                     boolean.gather(&values.booleans);
                     let r = participant.set_boolean(&boolean.refs, &boolean.buffer);
                     r.map_err(|e| ("set_boolean", e))?;
+                }
+                if !string.refs.is_empty() {
+                    string.gather(&values.strings);
+                    let r = participant.set_string(&string.refs, &as_strs(&string.buffer));
+                    r.map_err(|e| ("set_string", e))?;
                 }
             }
         }

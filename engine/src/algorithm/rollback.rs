@@ -65,7 +65,9 @@ fn step_all(
         let outcome = p
             .do_step(time, length)
             .map_err(|source| RunError::participant(p.name(), "do_step", time, source))?;
-        if outcome == StepOutcome::Discarded {
+        // With rollback, a participant that ends the simulation ends the run as a refusal
+        // does: at the last point every participant reached.
+        if outcome != StepOutcome::Completed {
             return Ok(Some(p.name().to_owned()));
         }
     }

@@ -12,6 +12,7 @@ pub struct Values {
     pub reals: Vec<f64>,
     pub integers: Vec<i32>,
     pub booleans: Vec<bool>,
+    pub strings: Vec<String>,
 }
 
 /// A name that is no column of the layout.
@@ -66,6 +67,7 @@ impl Layout {
             reals: vec![0.0; count(PortType::Real)],
             integers: vec![0; count(PortType::Integer)],
             booleans: vec![false; count(PortType::Boolean)],
+            strings: vec![String::new(); count(PortType::String)],
         }
     }
 }

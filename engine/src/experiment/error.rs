@@ -56,9 +56,7 @@ impl ErrorKind {
             SystemError::UnknownInstance(_) => Self::UnknownInstance,
             SystemError::UnknownVariable { .. } => Self::UnknownVariable,
             SystemError::NotAnOutput(_) | SystemError::NotAnInput(_) => Self::WrongCausality,
-            SystemError::TypeMismatch { .. } | SystemError::StringConnection(_) => {
-                Self::TypeMismatch
-            }
+            SystemError::TypeMismatch { .. } => Self::TypeMismatch,
             SystemError::InputConnectedTwice(_) => Self::InputConnectedTwice,
         }
     }

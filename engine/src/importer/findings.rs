@@ -47,6 +47,44 @@ fn base(value_type: ValueType) -> ValueType {
     }
 }
 
+/// Variables sharing a value reference with a variable of another causality, which the
+/// standard's alias rule may allow (an input aliasing a calculated output) but no master can
+/// drive: setting the one sets the other. One error per pair the validator did not report.
+pub fn cross_causality_aliases(md: &ModelDescription, found: &[Problem]) -> Vec<Problem> {
+    let reported = |name: &str| {
+        found
+            .iter()
+            .any(|p| p.rule == Rule::ValueReference && p.variable.as_deref() == Some(name))
+    };
+    let mut problems = Vec::new();
+    for (i, a) in md.model_variables.iter().enumerate() {
+        for b in &md.model_variables[i + 1..] {
+            let same = base(a.value_type()) == base(b.value_type())
+                && a.value_reference == b.value_reference;
+            if !same || a.effective_causality() == b.effective_causality() {
+                continue;
+            }
+            if reported(&a.name) || reported(&b.name) {
+                continue;
+            }
+            let message = format!(
+                "{} value reference {} is also used by {} \"{}\": a master cannot set or read \
+                 the one without the other",
+                a.value_type(),
+                a.value_reference,
+                b.effective_causality(),
+                b.name
+            );
+            problems.push(Problem::variable_error(
+                Rule::ValueReference,
+                &a.name,
+                message,
+            ));
+        }
+    }
+    problems
+}
+
 /// One line per rule: its first finding, and how many more there are.
 pub fn summarize<'a>(problems: impl IntoIterator<Item = &'a Problem>) -> Vec<String> {
     let mut by_rule: Vec<(Rule, &Problem, usize)> = Vec::new();

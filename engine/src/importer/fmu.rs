@@ -106,13 +106,19 @@ impl Fmu {
         findings::summarize(self.warnings())
     }
 
-    /// Grades the findings for a run, as other tools do: only those that make a run impossible
-    /// stay errors (see [`findings::blocks_a_run`]); the others become warnings.
-    pub fn lenient(mut self) -> Self {
+    /// Grades the findings for a run: value references shared across causalities are refused
+    /// (see [`findings::cross_causality_aliases`]); unless `strict`, only the findings that make
+    /// a run impossible stay errors (see [`findings::blocks_a_run`]) and the others become
+    /// warnings, as other tools run such FMUs.
+    pub fn for_run(mut self, strict: bool) -> Self {
         let md = &self.description;
-        for problem in &mut self.problems {
-            if problem.severity == Severity::Error && !findings::blocks_a_run(problem, md) {
-                problem.severity = Severity::Warning;
+        let aliases = findings::cross_causality_aliases(md, &self.problems);
+        self.problems.extend(aliases);
+        if !strict {
+            for problem in &mut self.problems {
+                if problem.severity == Severity::Error && !findings::blocks_a_run(problem, md) {
+                    problem.severity = Severity::Warning;
+                }
             }
         }
         self

@@ -412,6 +412,36 @@ impl FmuInstance {
         }
     }
 
+    /// fmi2GetBooleanStatus(fmi2Terminated) after a discarded step: whether the FMU wants the
+    /// simulation to end. An FMU that cannot say does not.
+    fn terminated(&mut self) -> bool {
+        let mut value = fmi2False;
+        // SAFETY: the component is alive (a discard leaves it usable); the FMU writes one
+        // fmi2Boolean into `value`.
+        let status = unsafe {
+            (self.api.get_boolean_status)(
+                self.component,
+                fmi2StatusKind::TERMINATED,
+                &raw mut value,
+            )
+        };
+        status == fmi2Status::OK && value != fmi2False
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): how far the FMU got, if it says.
+    fn last_successful_time(&mut self) -> Option<f64> {
+        let mut value = f64::NAN;
+        // SAFETY: as in `terminated`; the FMU writes one fmi2Real into `value`.
+        let status = unsafe {
+            (self.api.get_real_status)(
+                self.component,
+                fmi2StatusKind::LAST_SUCCESSFUL_TIME,
+                &raw mut value,
+            )
+        };
+        (status == fmi2Status::OK && value.is_finite()).then_some(value)
+    }
+
     /// Frees an FMU state the FMU allocated for us.
     fn free_state(&mut self, mut state: fmi2FMUstate) -> Result<(), ParticipantError> {
         let Some(functions) = self.api.state else {
@@ -456,6 +486,36 @@ impl Participant for FmuInstance {
 
     fn enumeration(&self, port: usize) -> Option<&[EnumerationItem]> {
         self.enumerations.get(port)?.as_deref()
+    }
+
+    /// Reads String variables: the FMU's strings are valid only until its next call, so each is
+    /// copied at once (invalid UTF-8 is replaced, not refused: it is text to show).
+    fn get_string(&mut self, refs: &[u32], values: &mut [String]) -> Result<(), ParticipantError> {
+        self.ready("fmi2GetString", refs, values.len(), ValueKind::String)?;
+        if refs.is_empty() {
+            return Ok(());
+        }
+        let mut pointers: Vec<fmi2String> = vec![std::ptr::null(); refs.len()];
+        // SAFETY: `pointers` has `refs.len()` elements for the FMU to write.
+        let status = unsafe {
+            (self.api.get_string)(
+                self.component,
+                refs.as_ptr(),
+                refs.len(),
+                pointers.as_mut_ptr(),
+            )
+        };
+        self.check(status, "fmi2GetString")?;
+        for (value, &pointer) in values.iter_mut().zip(&pointers) {
+            value.clear();
+            if !pointer.is_null() {
+                // SAFETY: a non-NULL fmi2String from fmi2GetString is a NUL-terminated string
+                // that stays valid until the next call into the FMU, and is read before it.
+                let text = unsafe { std::ffi::CStr::from_ptr(pointer) };
+                value.push_str(&text.to_string_lossy());
+            }
+        }
+        Ok(())
     }
 
     /// Sets String variables (start values; rare, so this one may allocate).
@@ -601,6 +661,13 @@ impl Participant for FmuInstance {
                 Ok(StepOutcome::Completed)
             }
             fmi2Status::DISCARD => {
+                if self.terminated() {
+                    let at = self.last_successful_time().unwrap_or(time);
+                    self.time = at;
+                    let message = format!("the FMU ended the simulation at t = {at} s");
+                    self.log.note(status, &message);
+                    return Ok(StepOutcome::Terminated { at });
+                }
                 let message = format!("fmi2DoStep discarded the step from t = {time} s");
                 self.log.note(status, &message);
                 Ok(StepOutcome::Discarded)

@@ -1,8 +1,9 @@
 //! The input CSV of `qcar simulate --input-file`, read as fmpy reads it.
 //!
 //! The first column is time, the others are named by the header (names optionally in double
-//! quotes). Real inputs are interpolated linearly in time; Integer and Boolean inputs hold the
-//! previous row's value. Two rows with the same time are a jump: a step starting at that time sees
+//! quotes). Real inputs are interpolated linearly in time; Integer and Boolean inputs, and Real
+//! inputs of discrete variability ([`InputTable::hold`]), hold the value of the last row at or
+//! before the time. Two rows with the same time are a jump: a step starting at that time sees
 //! the value after the jump. Before the first row the first values hold, after the last row the
 //! last values hold.
 
@@ -46,6 +47,9 @@ pub enum InputError {
 pub struct Signal {
     pub name: String,
     pub kind: PortType,
+    /// Held at the last sample at or before t, not interpolated (Integers, Booleans, and Reals
+    /// that drive discrete inputs).
+    pub held: bool,
     values: Vec<f64>,
 }
 
@@ -109,6 +113,7 @@ impl InputTable {
             signals.push(Signal {
                 name: name.clone(),
                 kind,
+                held: kind != PortType::Real,
                 values: Vec::new(),
             });
         }
@@ -146,6 +151,14 @@ impl InputTable {
         Ok(Self { times, signals })
     }
 
+    /// Holds the Real signals for which `discrete` is true at their last sample instead of
+    /// interpolating them, as fmpy and the FMI cross-check rules feed discrete inputs.
+    pub fn hold(&mut self, discrete: impl Fn(&str) -> bool) {
+        for signal in &mut self.signals {
+            signal.held |= discrete(&signal.name);
+        }
+    }
+
     pub fn signals(&self) -> &[Signal] {
         &self.signals
     }
@@ -157,7 +170,7 @@ impl InputTable {
         };
         let row = self.row_at(t);
         let here = signal.values[row];
-        if signal.kind != PortType::Real || row + 1 == self.times.len() {
+        if signal.held || row + 1 == self.times.len() {
             return here;
         }
         let (t0, t1) = (self.times[row], self.times[row + 1]);
@@ -282,6 +295,18 @@ mod tests {
         assert_eq!(table.value(0, 9.0), -1.0);
         // 0.1 * 10 computed as a step time: a jump at 1 s is seen even a rounding error early.
         assert_eq!(table.value(0, (0..10).map(|_| 0.1).sum::<f64>()), -5.0);
+    }
+
+    #[test]
+    fn a_held_real_keeps_its_last_sample() {
+        // The Reference FMUs' Feedthrough: a discrete Real input is 1 between samples 1 and 1.5.
+        let text = "time,u\n0,1\n1,1.5\n1,3\n2,3\n";
+        let mut table = InputTable::parse(text, "in.csv", kinds).unwrap();
+        assert_eq!(table.value(0, 0.6), 1.3);
+        table.hold(|name| name == "u");
+        assert_eq!(table.value(0, 0.6), 1.0);
+        assert_eq!(table.value(0, 1.0), 3.0);
+        assert_eq!(table.value(0, 0.99), 1.0);
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! The format, which scripts read, is fmpy's: a header of quoted names, `"time","a","b"`, with
 //! a `"` inside a name doubled, then one row per point: the time, then each column, separated by
 //! `,`, ended by `\n`. Reals are the shortest text that reads back to the same f64 (`0.001`,
-//! `-0.0`, `1e-7`, `1.5e16`, `NaN`, `inf`: the text `ryu` gives), Integers are decimal and
-//! Booleans 0/1.
+//! `-0.0`, `1e-7`, `1.5e16`, `NaN`, `inf`: the text `ryu` gives), Integers are decimal,
+//! Booleans 0/1 and Strings quoted as the names are.
 //!
 //! Rows are formatted straight into one 64 KiB block, which goes to the writer when the next row
 //! might not fit, on [`CsvFile::flush`] and, as `BufWriter` does, on drop. The digits come from
@@ -15,6 +15,7 @@
 
 use std::io::{self, Write};
 
+use crate::algorithm::Values;
 use crate::participant::PortType;
 
 /// Bytes gathered before they go to the writer.
@@ -45,6 +46,8 @@ pub struct CsvFile<W: Write> {
     /// Room one row may need: the block is handed on before a row if less is left.
     row_room: usize,
     cells: Vec<Cell>,
+    /// Whether a column is a String: its rows take the slower path of variable length.
+    strings: bool,
     numbers: zmij::Buffer,
     integers: itoa::Buffer,
 }
@@ -58,6 +61,7 @@ impl<W: Write> CsvFile<W> {
             len: 0,
             row_room: CELL_ROOM + 1,
             cells: Vec::new(),
+            strings: false,
             numbers: zmij::Buffer::new(),
             integers: itoa::Buffer::new(),
         }
@@ -77,6 +81,7 @@ impl<W: Write> CsvFile<W> {
             self.bytes(name.replace('"', "\"\"").as_bytes())?;
             self.bytes(b"\"")?;
         }
+        self.strings = self.cells.iter().any(|c| c.kind == PortType::String);
         self.row_room = CELL_ROOM * (self.cells.len() + 1) + 1;
         if self.block.len() < 2 * self.row_room {
             self.hand_on()?;
@@ -88,13 +93,11 @@ impl<W: Write> CsvFile<W> {
     /// Writes one row: `time`, then each column's value from the slice of its type.
     ///
     /// A slot outside its slice is a bug of the caller and panics, as an index does.
-    pub fn row(
-        &mut self,
-        time: f64,
-        reals: &[f64],
-        integers: &[i32],
-        booleans: &[bool],
-    ) -> io::Result<()> {
+    pub fn row(&mut self, time: f64, values: &Values) -> io::Result<()> {
+        if self.strings {
+            return self.row_with_strings(time, values);
+        }
+        let (reals, integers, booleans) = (&values.reals, &values.integers, &values.booleans);
         if self.block.len() - self.len < self.row_room {
             self.hand_on()?;
         }
@@ -116,13 +119,49 @@ impl<W: Write> CsvFile<W> {
                     1
                 }
                 PortType::Integer => put(at, self.integers.format(integers[cell.slot]).as_bytes()),
-                // No String port has a slot (see `algorithm::plan`).
+                // Rows with Strings take `row_with_strings`.
                 PortType::String => 0,
             };
         }
         self.block[len] = b'\n';
         self.len = len + 1;
         Ok(())
+    }
+
+    /// A row with String columns, whose length has no bound: built apart, then copied.
+    #[cold]
+    fn row_with_strings(&mut self, time: f64, values: &Values) -> io::Result<()> {
+        let mut row = Vec::with_capacity(self.row_room);
+        let mut scratch = [0u8; CELL_TEXT];
+        let n = real(&mut self.numbers, &mut scratch, time);
+        row.extend_from_slice(&scratch[..n]);
+        for cell in &self.cells {
+            row.push(b',');
+            match cell.kind {
+                PortType::Real => {
+                    let n = real(&mut self.numbers, &mut scratch, values.reals[cell.slot]);
+                    row.extend_from_slice(&scratch[..n]);
+                }
+                PortType::Integer => {
+                    let text = self.integers.format(values.integers[cell.slot]);
+                    row.extend_from_slice(text.as_bytes());
+                }
+                PortType::Boolean => row.push(if values.booleans[cell.slot] {
+                    b'1'
+                } else {
+                    b'0'
+                }),
+                PortType::String => {
+                    row.push(b'"');
+                    row.extend_from_slice(
+                        values.strings[cell.slot].replace('"', "\"\"").as_bytes(),
+                    );
+                    row.push(b'"');
+                }
+            }
+        }
+        row.push(b'\n');
+        self.bytes(&row)
     }
 
     /// Hands every byte so far to the writer and flushes it.
@@ -326,7 +365,16 @@ mod tests {
             let mut csv = CsvFile::new(Vec::new());
             csv.cells = cells;
             csv.row_room = CELL_ROOM * (csv.cells.len() + 1) + 1;
-            csv.row(time, &reals, &[integer], &[flag]).unwrap();
+            csv.row(
+                time,
+                &Values {
+                    reals: reals.clone(),
+                    integers: vec![integer],
+                    booleans: vec![flag],
+                    strings: Vec::new(),
+                },
+            )
+            .unwrap();
             let text = String::from_utf8(csv.into_inner().unwrap()).unwrap();
             let mut expected: Vec<String> = vec![ryu::Buffer::new().format(time).to_owned()];
             expected.extend(reals.iter().map(|&r| ryu::Buffer::new().format(r).to_owned()));
@@ -361,7 +409,14 @@ mod tests {
         let mut expected = format!("\"time\",\"{long}\"\n");
         for n in 0..20_000 {
             let (t, x) = (n as f64 * 1e-3, (n as f64).sin() * 1e-3);
-            csv.row(t, &[x], &[], &[]).unwrap();
+            csv.row(
+                t,
+                &Values {
+                    reals: vec![x],
+                    ..Values::default()
+                },
+            )
+            .unwrap();
             let mut numbers = ryu::Buffer::new();
             expected.push_str(numbers.format(t));
             expected.push(',');
@@ -377,7 +432,7 @@ mod tests {
         let mut out = Vec::new();
         {
             let mut csv = CsvFile::new(&mut out);
-            csv.row(0.5, &[], &[], &[]).unwrap();
+            csv.row(0.5, &Values::default()).unwrap();
         }
         assert_eq!(out, b"0.5\n");
     }

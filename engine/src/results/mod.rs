@@ -130,9 +130,7 @@ impl<W: Write> Observer for CsvWriter<W> {
             return Ok(());
         }
         self.rows += 1;
-        let written = self
-            .out
-            .row(time, &values.reals, &values.integers, &values.booleans);
+        let written = self.out.row(time, values);
         written.map_err(|e| self.io(e))
     }
 

@@ -83,6 +83,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 super::clock::cpu_suffix(cpu),
                 output.display()
             );
+            if let Some(who) = &summary.terminated_by {
+                crate::eprintln_or_drop!(
+                    "qcar: `{who}` ended the simulation at t = {} s",
+                    summary.end_time
+                );
+            }
             match &summary.discarded_by {
                 Some(who) => Err(super::EndedEarly(format!(
                     "`{who}` discarded the step from t = {} s: the run ends there, with the \

@@ -16,14 +16,14 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use modeldesc::ModelDescription;
+use modeldesc::{ModelDescription, Variability};
 
 use engine::algorithm::{self, Layout, Method, Observer, ObserverError, RunInfo, Settings, Values};
 use engine::experiment::{StartValue, set_start_value};
 use engine::importer::InstanceOptions;
 use engine::input::{InputTable, TableSource};
 use engine::loader::Loader;
-use engine::participant::{Direction, Participant, PortType};
+use engine::participant::{Direction, Participant};
 use engine::results::CsvWriter;
 use engine::system::System;
 
@@ -88,6 +88,8 @@ pub struct Summary {
     pub rows: u64,
     /// Whether the FMU discarded a step and the run ended early.
     pub discarded: bool,
+    /// Whether the FMU ended the simulation itself (fmi2Terminated), at `end`.
+    pub terminated: bool,
     pub wall: Duration,
     /// CPU time of the run itself (initialisation and stepping; not unpacking), where known.
     pub cpu: Option<Duration>,
@@ -108,6 +110,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         summary.wall.as_secs_f64(),
         super::clock::cpu_suffix(summary.cpu)
     );
+    if summary.terminated {
+        crate::eprintln_or_drop!(
+            "qcar: the FMU ended the simulation at t = {} s",
+            summary.end
+        );
+    }
     if summary.discarded {
         return Err(super::EndedEarly(format!(
             "the FMU discarded the step at t = {} s; the run ends there, with the results up \
@@ -142,7 +150,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let mut system = System::new();
     system.add(Box::new(instance))?;
     if let Some(path) = &args.input_file {
-        let source = input_source(&system, &name, path)?;
+        let source = input_source(&system, md, &name, path)?;
         let signals: Vec<String> = source.ports().iter().map(|p| p.name.clone()).collect();
         system.add(Box::new(source))?;
         for signal in signals {
@@ -177,6 +185,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
         steps: run.last_step,
         rows: writer.rows(),
         discarded: run.discarded_by.is_some(),
+        terminated: run.terminated_by.is_some(),
         wall: started.elapsed(),
         cpu,
     })
@@ -248,28 +257,30 @@ fn no_variable(name: &str) -> String {
     format!("the FMU has no variable named {name:?}")
 }
 
-/// `names`, or every output but Strings if empty; each must be a variable with a port.
+/// `names`, or every output if empty; each must be a variable with a port.
 fn recorded_variables(fmu: &dyn Participant, names: &[String]) -> anyhow::Result<Vec<String>> {
     let ports = fmu.ports();
     if names.is_empty() {
         let outputs = ports.iter().filter(|p| p.direction == Direction::Output);
-        let outputs = outputs.filter(|p| p.kind != PortType::String);
         return Ok(outputs.map(|p| p.name.clone()).collect());
     }
     for name in names {
-        let port = ports
+        ports
             .iter()
             .find(|p| &p.name == name)
             .with_context(|| no_variable(name))?;
-        if port.kind == PortType::String {
-            bail!("cannot record {name:?}: String variables are not recorded");
-        }
     }
     Ok(names.to_vec())
 }
 
-/// The input file as a participant, its columns typed by the FMU inputs they drive.
-fn input_source(system: &System, fmu: &str, path: &std::path::Path) -> anyhow::Result<TableSource> {
+/// The input file as a participant, its columns typed by the FMU inputs they drive; those that
+/// drive discrete inputs are held, not interpolated.
+fn input_source(
+    system: &System,
+    md: &ModelDescription,
+    fmu: &str,
+    path: &std::path::Path,
+) -> anyhow::Result<TableSource> {
     let ports = system
         .index_of(fmu)
         .map(|i| system.participants()[i].ports())
@@ -280,7 +291,11 @@ fn input_source(system: &System, fmu: &str, path: &std::path::Path) -> anyhow::R
             .find(|p| p.direction == Direction::Input && p.name == name)
             .map(|p| p.kind)
     };
-    let table = InputTable::read(path, kind_of)?;
+    let mut table = InputTable::read(path, kind_of)?;
+    table.hold(|name| {
+        let variable = md.variable_by_name(name);
+        variable.is_some_and(|v| v.effective_variability() != Variability::Continuous)
+    });
     Ok(TableSource::new(INPUTS, table))
 }
 

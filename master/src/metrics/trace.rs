@@ -167,7 +167,7 @@ impl Observer for TraceRecorder {
                 PortType::Real => values.reals[column.slot],
                 PortType::Integer => f64::from(values.integers[column.slot]),
                 PortType::Boolean => f64::from(u8::from(values.booleans[column.slot])),
-                // Strings have no slot.
+                // A trace holds numbers; text has none.
                 PortType::String => f64::NAN,
             });
         }

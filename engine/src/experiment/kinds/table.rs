@@ -1,7 +1,7 @@
 //! `kind = "table"`: signals from a CSV file (time first, one column per signal, as `qcar
 //! simulate --input-file` reads it), each column an output of the participant. Real columns are
 //! interpolated linearly; Integer and Boolean columns, declared by `integers` and `booleans`,
-//! hold their last value.
+//! and Real columns listed in `discrete` hold their last value.
 //!
 //! ```toml
 //! [participants.inputs]
@@ -29,6 +29,8 @@ struct TableKeys {
     integers: Vec<String>,
     #[serde(default)]
     booleans: Vec<String>,
+    #[serde(default)]
+    discrete: Vec<String>,
 }
 
 /// A table participant: the signals, read when the experiment is read.
@@ -51,7 +53,9 @@ pub fn read(table: &mut SpecTable) -> Result<Arc<dyn ParticipantSpec>, SpecError
             PortType::Real
         })
     };
-    let signals = InputTable::read(&keys.file, kind_of).map_err(|e| SpecError::load(e).at(span))?;
+    let mut signals =
+        InputTable::read(&keys.file, kind_of).map_err(|e| SpecError::load(e).at(span))?;
+    signals.hold(|name| keys.discrete.iter().any(|n| n == name));
     Ok(Arc::new(TableSpec {
         file: keys.file,
         table: signals,
