@@ -57,12 +57,13 @@ mod xml;
 
 pub use read::error::{ReadError, ReadErrorKind};
 pub use read::read;
+pub use types::annotation::Tool;
 pub use types::combinations::{allowed_initials, default_initial, is_legal_combination};
 pub use types::enums::{
     Causality, DependenciesKind, Initial, ValueType, Variability, VariableNamingConvention,
 };
 pub use types::interface::{CoSimulation, ModelExchange, SourceFile};
-pub use types::model::{Category, DefaultExperiment, ModelDescription, Tool};
+pub use types::model::{Category, DefaultExperiment, ModelDescription};
 pub use types::simple_type::{
     EnumerationType, IntegerType, Item, RealType, SimpleType, SimpleTypeKind,
 };

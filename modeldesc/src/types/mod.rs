@@ -1,5 +1,6 @@
 //! The data model of modelDescription.xml, one element family per file.
 
+pub mod annotation;
 pub mod combinations;
 pub mod enums;
 pub mod interface;

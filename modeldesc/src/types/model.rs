@@ -1,5 +1,6 @@
 //! The root element, fmiModelDescription, and the small elements that hang off it directly.
 
+use super::annotation::Tool;
 use super::enums::{Causality, ValueType, VariableNamingConvention};
 use super::interface::{CoSimulation, ModelExchange};
 use super::simple_type::SimpleType;
@@ -77,14 +78,6 @@ pub struct DefaultExperiment {
 pub struct Category {
     pub name: String,
     pub description: Option<String>,
-}
-
-/// `<Tool name="..">` of VendorAnnotations or Annotations. The content is the raw XML between
-/// the start and end tags, kept verbatim so a read-then-write loses nothing a vendor put there.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub struct Tool {
-    pub name: String,
-    pub content: String,
 }
 
 impl ModelDescription {

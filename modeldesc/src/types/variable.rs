@@ -3,9 +3,9 @@
 //! Attributes the standard lets a variable inherit from its declared type are `Option`s, so that
 //! "not given here" survives a round trip and stays distinguishable from an explicit value.
 
+use super::annotation::Tool;
 use super::combinations::default_initial;
 use super::enums::{Causality, Initial, ValueType, Variability};
-use super::model::Tool;
 
 /// `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq, Default)]
