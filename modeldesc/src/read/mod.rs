@@ -1,15 +1,17 @@
 //! Reading modelDescription.xml: strict where the XSD is, tolerant of vendor content and of the
 //! element order real tools produce.
 
+mod annotation;
 pub mod error;
 mod structure;
 mod type_definitions;
 mod variables;
 
 use crate::types::interface::{CoSimulation, ModelExchange, SourceFile};
-use crate::types::model::{Category, DefaultExperiment, ModelDescription, Tool};
+use crate::types::model::{Category, DefaultExperiment, ModelDescription};
 use crate::xml::access::{Attrs, Children};
-use crate::xml::dom::{self, Element, OPAQUE};
+use crate::xml::dom::{self, Element};
+use annotation::tools;
 use error::{ReadError, ReadErrorKind};
 
 /// Parses a modelDescription.xml document.
@@ -155,20 +157,4 @@ fn default_experiment(element: &Element) -> Result<DefaultExperiment, ReadError>
     a.finish()?;
     Children::new(element).finish()?;
     Ok(experiment)
-}
-
-/// The `<Tool>` children of VendorAnnotations or Annotations. Anything else in there is a
-/// vendor's business and is skipped rather than rejected.
-pub(crate) fn tools(element: &Element) -> Result<Vec<Tool>, ReadError> {
-    let mut tools = Vec::new();
-    for tool in element.children.iter().filter(|child| child.name == OPAQUE) {
-        let mut a = Attrs::new(tool);
-        let name = a.required("name")?;
-        a.finish()?;
-        tools.push(Tool {
-            name,
-            content: tool.raw.clone().unwrap_or_default(),
-        });
-    }
-    Ok(tools)
 }

@@ -7,8 +7,8 @@ use crate::types::variable::{
 use crate::xml::access::{Attrs, Children};
 use crate::xml::dom::Element;
 
+use super::annotation::tools;
 use super::error::ReadError;
-use super::tools;
 use super::type_definitions::the_type_element;
 
 pub(super) fn model_variables(element: &Element) -> Result<Vec<ScalarVariable>, ReadError> {

@@ -1,23 +1,18 @@
 //! Writing modelDescription.xml in the XSD's element order, defaults left implicit, and empty
 //! list elements left out (the XSD forbids e.g. an empty `<Outputs/>`).
 
+mod annotation;
+pub mod error;
 mod variables;
 
 use crate::types::interface::{CoSimulation, ModelExchange, SourceFile};
-use crate::types::model::{Category, DefaultExperiment, ModelDescription, Tool};
+use crate::types::model::{Category, DefaultExperiment, ModelDescription};
 use crate::types::simple_type::{SimpleType, SimpleTypeKind};
 use crate::types::structure::{ModelStructure, Unknown};
 use crate::types::units::Unit;
 use crate::xml::emit::{Emitter, Tag};
-
-/// Why a description could not be written.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum WriteError {
-    #[error("the content of vendor annotation \"{tool}\" is not well-formed XML: {reason}")]
-    Annotation { tool: String, reason: String },
-    #[error("{context} contains the character U+{code:04X}, which XML 1.0 cannot represent")]
-    IllegalCharacter { context: String, code: u32 },
-}
+use annotation::tool;
+pub use error::WriteError;
 
 /// Writes a description as a pretty-printed UTF-8 document.
 pub fn write(md: &ModelDescription) -> Result<String, WriteError> {
@@ -32,22 +27,16 @@ pub fn write(md: &ModelDescription) -> Result<String, WriteError> {
     if let Some(units) = md.unit_definitions.as_deref().filter(|u| !u.is_empty()) {
         unit_definitions(&mut out, units);
     }
-    list(
-        &mut out,
-        "TypeDefinitions",
-        &md.type_definitions,
-        simple_type,
-    );
-    list(&mut out, "LogCategories", &md.log_categories, category);
+    out.list("TypeDefinitions", &md.type_definitions, simple_type);
+    out.list("LogCategories", &md.log_categories, category);
     if let Some(experiment) = &md.default_experiment {
         default_experiment(&mut out, experiment);
     }
-    list(&mut out, "VendorAnnotations", &md.vendor_annotations, tool);
+    out.list("VendorAnnotations", &md.vendor_annotations, tool);
     if md.model_variables.is_empty() {
         out.empty(Tag::new("ModelVariables"));
     } else {
-        list(
-            &mut out,
+        out.list(
             "ModelVariables",
             &md.model_variables,
             variables::scalar_variable,
@@ -56,18 +45,6 @@ pub fn write(md: &ModelDescription) -> Result<String, WriteError> {
     model_structure(&mut out, &md.model_structure);
     out.close("fmiModelDescription");
     out.finish()
-}
-
-/// A list element with its items, or nothing at all when there are no items.
-fn list<T>(out: &mut Emitter, name: &'static str, items: &[T], item: fn(&mut Emitter, &T)) {
-    if items.is_empty() {
-        return;
-    }
-    out.open(Tag::new(name));
-    for each in items {
-        item(out, each);
-    }
-    out.close(name);
 }
 
 fn root_tag(md: &ModelDescription) -> Tag {
@@ -173,14 +150,14 @@ fn interface(out: &mut Emitter, name: &'static str, tag: Tag, files: &[SourceFil
         return out.empty(tag);
     }
     out.open(tag);
-    list(out, "SourceFiles", files, |out, file| {
+    out.list("SourceFiles", files, |out, file| {
         out.empty(Tag::new("File").attr("name", &file.name));
     });
     out.close(name);
 }
 
 fn unit_definitions(out: &mut Emitter, units: &[Unit]) {
-    list(out, "UnitDefinitions", units, |out, unit| {
+    out.list("UnitDefinitions", units, |out, unit| {
         let tag = Tag::new("Unit").attr("name", &unit.name);
         if unit.base_unit.is_none() && unit.display_units.is_empty() {
             return out.empty(tag);
@@ -280,18 +257,14 @@ fn default_experiment(out: &mut Emitter, e: &DefaultExperiment) {
     );
 }
 
-pub(crate) fn tool(out: &mut Emitter, t: &Tool) {
-    out.verbatim(Tag::new("Tool").attr("name", &t.name), &t.content, &t.name);
-}
-
 fn model_structure(out: &mut Emitter, s: &ModelStructure) {
     if s.outputs.is_empty() && s.derivatives.is_empty() && s.initial_unknowns.is_empty() {
         return out.empty(Tag::new("ModelStructure"));
     }
     out.open(Tag::new("ModelStructure"));
-    list(out, "Outputs", &s.outputs, unknown);
-    list(out, "Derivatives", &s.derivatives, unknown);
-    list(out, "InitialUnknowns", &s.initial_unknowns, unknown);
+    out.list("Outputs", &s.outputs, unknown);
+    out.list("Derivatives", &s.derivatives, unknown);
+    out.list("InitialUnknowns", &s.initial_unknowns, unknown);
     out.close("ModelStructure");
 }
 

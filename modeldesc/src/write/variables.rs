@@ -3,7 +3,7 @@
 use crate::types::variable::{RealAttributes, ScalarVariable, VariableKind};
 use crate::xml::emit::{Emitter, Tag};
 
-use super::{list, tool};
+use super::annotation::tool;
 
 pub(super) fn scalar_variable(out: &mut Emitter, v: &ScalarVariable) {
     out.open(
@@ -20,7 +20,7 @@ pub(super) fn scalar_variable(out: &mut Emitter, v: &ScalarVariable) {
             ),
     );
     out.empty(kind(&v.kind));
-    list(out, "Annotations", &v.annotations, tool);
+    out.list("Annotations", &v.annotations, tool);
     out.close("ScalarVariable");
 }
 

@@ -6,7 +6,7 @@
 //! document.
 
 use crate::lexical::Lexical;
-use crate::write::WriteError;
+use crate::write::error::WriteError;
 
 /// A start tag being assembled.
 pub(crate) struct Tag {
@@ -106,6 +106,19 @@ impl Emitter {
         self.out.push_str("</");
         self.out.push_str(tag.name);
         self.out.push_str(">\n");
+    }
+
+    /// A list element with its items, or nothing at all when there are no items (the XSD
+    /// forbids empty lists such as `<Outputs/>`).
+    pub(crate) fn list<T>(&mut self, name: &'static str, items: &[T], item: fn(&mut Emitter, &T)) {
+        if items.is_empty() {
+            return;
+        }
+        self.open(Tag::new(name));
+        for each in items {
+            item(self, each);
+        }
+        self.close(name);
     }
 
     pub(crate) fn finish(self) -> Result<String, WriteError> {
