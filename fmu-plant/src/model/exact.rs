@@ -5,13 +5,11 @@ use nalgebra::SMatrix;
 
 use super::events::{Switch, SwitchRows};
 use super::mode::{Aug, AugMatrix, AugVector, Mode, N_AUG, spectral_bound, system_matrix};
-use super::outputs::{N_OUTPUTS, output_matrix};
+use super::outputs::{OutputMatrix, output_matrix};
 use super::params::Params;
 
 /// The three switching functions (or their derivatives) as one matrix, for one product.
 pub type SwitchMatrix = SMatrix<f64, 3, N_AUG>;
-/// All real outputs as one matrix on the augmented vector.
-pub type OutputMatrix = SMatrix<f64, N_OUTPUTS, N_AUG>;
 
 /// The mechanical rows of `exp(M*tau)`: the inputs' rows are plain polynomials, advanced in
 /// closed form by [`advance`], so only these are needed.

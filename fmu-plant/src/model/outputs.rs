@@ -4,15 +4,19 @@
 //! (state, inputs, 1). Outputs and partials come from the same rows, so the directional
 //! derivatives are exact by construction and always agree with the values.
 
+use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::events::{Switch, SwitchRows};
-use super::exact::{ModeTable, OutputMatrix};
-use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode};
+use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode, N_AUG};
 use super::params::Params;
 
 /// Number of real outputs.
 pub const N_OUTPUTS: usize = 14;
+
+/// All real outputs of a mode as one matrix on the augmented vector, rows in
+/// [`RealOutput::ALL`] order.
+pub type OutputMatrix = SMatrix<f64, N_OUTPUTS, N_AUG>;
 
 /// What the plant reports at a communication point. Displacements are relative to the static
 /// equilibrium at t0 (so all are 0 at rest); forces are total forces (static load included);
@@ -208,13 +212,14 @@ pub fn output_matrix(
     c
 }
 
-/// All outputs at augmented state `y` in `mode`: one matrix-vector product, skipping the
-/// columns of inputs that are zero (derivatives mostly are), which halves its cost.
-pub fn evaluate(table: &ModeTable, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
-    let mut v = table.outputs.column(Aug::ONE) * y[Aug::ONE];
+/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: one
+/// matrix-vector product, skipping the columns of inputs that are zero (derivatives mostly
+/// are), which halves its cost.
+pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+    let mut v = c.column(Aug::ONE) * y[Aug::ONE];
     for (j, &yj) in y.iter().enumerate().take(Aug::ONE) {
         if yj != 0.0 {
-            v += table.outputs.column(j) * yj;
+            v += c.column(j) * yj;
         }
     }
     let get = |o: RealOutput| v[o as usize];
@@ -238,8 +243,8 @@ pub fn evaluate(table: &ModeTable, mode: Mode, y: &AugVector, airborne_time: f64
     }
 }
 
-/// `d output / d wrt` in the mode of `table` (the mode is held: a partial never crosses a
-/// switch).
-pub fn partial(table: &ModeTable, output: RealOutput, wrt: Wrt) -> f64 {
-    table.outputs[(output as usize, wrt.index())]
+/// `d output / d wrt` in the mode whose output rows are `c` (the mode is held: a partial
+/// never crosses a switch).
+pub fn partial(c: &OutputMatrix, output: RealOutput, wrt: Wrt) -> f64 {
+    c[(output as usize, wrt.index())]
 }

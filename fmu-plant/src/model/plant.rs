@@ -302,7 +302,7 @@ impl Plant {
     pub fn outputs(&self) -> Outputs {
         let mode = self.state.mode;
         evaluate(
-            self.derived.table(mode),
+            &self.derived.table(mode).outputs,
             mode,
             &self.aug(),
             self.state.airborne_time.value(),
@@ -313,7 +313,7 @@ impl Plant {
     /// current instant, in the current mode (for `fmi2GetDirectionalDerivative`). The road
     /// impulse of a jump is not part of it: partials describe the smooth response.
     pub fn partial(&self, output: RealOutput, wrt: Wrt) -> f64 {
-        partial(self.derived.table(self.state.mode), output, wrt)
+        partial(&self.derived.table(self.state.mode).outputs, output, wrt)
     }
 
     /// The augmented vector of the current instant.
