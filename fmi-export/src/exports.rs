@@ -4,13 +4,13 @@
 //! get wrong), runs the call on the [`Instance`] inside `catch_unwind`, and returns a status. The
 //! [`export_fmu!`](crate::export_fmu) macro gives each one its `fmi2*` symbol in the FMU crate.
 
-use crate::abi::*;
 use crate::instance::{CallResult, Core, Failure, Instance};
 use crate::logging::Log;
 use crate::model::Model;
 use crate::state_machine::{Call, State};
+use fmi_abi::fmi2::*;
 use std::any::Any;
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Marks a live component, to refuse a pointer that is not one of ours (or was freed).
@@ -44,7 +44,7 @@ impl<M: Model> Drop for Component<M> {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by [`instantiate`] for the same `M`.
-unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Component<M>> {
+unsafe fn component<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Component<M>> {
     let component = c.cast::<Component<M>>();
     // SAFETY: per the caller's contract `c` is NULL or one of our live components.
     let component = unsafe { component.as_mut() }?;
@@ -58,7 +58,7 @@ unsafe fn component<'a, M: Model>(c: Fmi2Component) -> Option<&'a mut Component<
 /// # Safety
 /// `c` must be NULL or a pointer returned by [`instantiate`] for the same `M`, and the reference
 /// must not outlive the component nor be held across another call on it.
-pub unsafe fn log<'a, M: Model>(c: Fmi2Component) -> Option<&'a Log> {
+pub unsafe fn log<'a, M: Model>(c: fmi2Component) -> Option<&'a Log> {
     // SAFETY: forwarded contract.
     unsafe { component::<M>(c) }.map(|component| &component.instance.log)
 }
@@ -79,16 +79,16 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 /// # Safety
 /// As [`component`].
 unsafe fn with_component<M: Model>(
-    c: Fmi2Component,
+    c: fmi2Component,
     call: Call,
-    body: impl FnOnce(&mut Component<M>) -> Fmi2Status,
-) -> c_int {
+    body: impl FnOnce(&mut Component<M>) -> fmi2Status,
+) -> fmi2Status {
     // SAFETY: forwarded contract.
     let Some(component) = (unsafe { component::<M>(c) }) else {
-        return Fmi2Status::Error as c_int;
+        return fmi2Status::ERROR;
     };
     match catch_unwind(AssertUnwindSafe(|| body(component))) {
-        Ok(status) => status as c_int,
+        Ok(status) => status,
         Err(payload) => {
             let instance = &mut component.instance;
             instance.core.state = State::Error;
@@ -98,8 +98,8 @@ unsafe fn with_component<M: Model>(
                 call.name(),
                 panic_text(payload.as_ref())
             );
-            instance.log.status(Fmi2Status::Error, &message);
-            Fmi2Status::Error as c_int
+            instance.log.status(fmi2Status::ERROR, &message);
+            fmi2Status::ERROR
         }
     }
 }
@@ -109,10 +109,10 @@ unsafe fn with_component<M: Model>(
 /// # Safety
 /// As [`component`].
 unsafe fn with_instance<M: Model>(
-    c: Fmi2Component,
+    c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult<()>,
-) -> c_int {
+) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { with_component::<M>(c, call, |component| component.instance.run(call, body)) }
 }
@@ -165,7 +165,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a 
 ///
 /// # Safety
 /// `ptr` must be NULL or a NUL-terminated string.
-unsafe fn string(ptr: Fmi2String) -> Option<String> {
+unsafe fn string(ptr: fmi2String) -> Option<String> {
     if ptr.is_null() {
         return None;
     }
@@ -178,11 +178,11 @@ unsafe fn string(ptr: Fmi2String) -> Option<String> {
 }
 
 pub fn get_types_platform() -> *const c_char {
-    TYPES_PLATFORM.as_ptr()
+    fmi2TypesPlatform.as_ptr()
 }
 
 pub fn get_version() -> *const c_char {
-    VERSION.as_ptr()
+    fmi2Version.as_ptr()
 }
 
 /// fmi2Instantiate.
@@ -190,14 +190,14 @@ pub fn get_version() -> *const c_char {
 /// # Safety
 /// The string arguments must be NULL or NUL-terminated; `functions` NULL or a valid struct.
 pub unsafe fn instantiate<M: Model>(
-    instance_name: Fmi2String,
-    fmu_type: c_int,
-    guid: Fmi2String,
-    resource_location: Fmi2String,
-    functions: *const Fmi2CallbackFunctions,
-    _visible: Fmi2Boolean,
-    logging_on: Fmi2Boolean,
-) -> Fmi2Component {
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `functions` is NULL or valid per the contract; the struct is copied.
         let callbacks = unsafe { functions.as_ref() }.copied()?;
@@ -210,22 +210,22 @@ pub unsafe fn instantiate<M: Model>(
             )
         };
         let name = name.unwrap_or_default();
-        let log = Log::new(&callbacks, &name, logging_on != FMI2_FALSE);
+        let log = Log::new(&callbacks, &name, logging_on != fmi2False);
         if name.is_empty() {
             log.status(
-                Fmi2Status::Error,
+                fmi2Status::ERROR,
                 "fmi2Instantiate: instanceName is NULL or empty",
             );
             return None;
         }
         let Some(guid) = guid else {
             log.status(
-                Fmi2Status::Error,
+                fmi2Status::ERROR,
                 &format!("{name}: fmi2Instantiate: fmuGUID is NULL"),
             );
             return None;
         };
-        let co_simulation = fmu_type == FMI2_CO_SIMULATION;
+        let co_simulation = fmu_type == fmi2Type::CO_SIMULATION;
         match Instance::<M>::new(&name, co_simulation, &guid, resource.as_deref(), log) {
             Ok(instance) => Some(Box::new(Component {
                 magic: MAGIC,
@@ -235,7 +235,7 @@ pub unsafe fn instantiate<M: Model>(
                 string_ptrs: Vec::new(),
             })),
             Err((log, message)) => {
-                log.status(Fmi2Status::Error, &format!("fmi2Instantiate: {message}"));
+                log.status(fmi2Status::ERROR, &format!("fmi2Instantiate: {message}"));
                 None
             }
         }
@@ -250,7 +250,7 @@ pub unsafe fn instantiate<M: Model>(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of `M`; it is invalid afterwards.
-pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // SAFETY: per the contract.
     if unsafe { component::<M>(c) }.is_none() {
         return;
@@ -265,11 +265,11 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
 /// # Safety
 /// `c` as [`free_instance`]; `categories` NULL or `n` C strings.
 pub unsafe fn set_debug_logging<M: Model>(
-    c: Fmi2Component,
-    logging_on: Fmi2Boolean,
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
     n: usize,
-    categories: *const Fmi2String,
-) -> c_int {
+    categories: *const fmi2String,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::SetDebugLogging, |instance| {
@@ -277,7 +277,7 @@ pub unsafe fn set_debug_logging<M: Model>(
                 .iter()
                 .map(|p| string(*p).ok_or_else(|| Failure::refused("a category name is NULL")))
                 .collect::<CallResult<Vec<_>>>()?;
-            instance.set_debug_logging(logging_on != FMI2_FALSE, &names)
+            instance.set_debug_logging(logging_on != fmi2False, &names)
         })
     }
 }
@@ -287,14 +287,14 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`].
 pub unsafe fn setup_experiment<M: Model>(
-    c: Fmi2Component,
-    _tolerance_defined: Fmi2Boolean,
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
     _tolerance: f64,
     start_time: f64,
-    stop_time_defined: Fmi2Boolean,
+    stop_time_defined: fmi2Boolean,
     stop_time: f64,
-) -> c_int {
-    let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
+) -> fmi2Status {
+    let stop = (stop_time_defined != fmi2False).then_some(stop_time);
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, |i| {
@@ -307,7 +307,7 @@ pub unsafe fn setup_experiment<M: Model>(
 ///
 /// # Safety
 /// `c` as [`free_instance`].
-pub unsafe fn simple<M: Model>(c: Fmi2Component, call: Call) -> c_int {
+pub unsafe fn simple<M: Model>(c: fmi2Component, call: Call) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, call, |instance| match call {
@@ -324,7 +324,7 @@ pub unsafe fn simple<M: Model>(c: Fmi2Component, call: Call) -> c_int {
 ///
 /// # Safety
 /// `c` as [`free_instance`].
-pub unsafe fn reset<M: Model>(c: Fmi2Component) -> c_int {
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe { simple::<M>(c, Call::Reset) }
 }
@@ -334,11 +334,11 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> c_int {
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn get_real<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut f64,
-) -> c_int {
+    value: *mut fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Get, |i| {
@@ -352,11 +352,11 @@ pub unsafe fn get_real<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn set_real<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *const f64,
-) -> c_int {
+    value: *const fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Set, |i| {
@@ -370,11 +370,11 @@ pub unsafe fn set_real<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn get_integer<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut c_int,
-) -> c_int {
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Get, |i| {
@@ -388,11 +388,11 @@ pub unsafe fn get_integer<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn set_integer<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *const c_int,
-) -> c_int {
+    value: *const fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Set, |i| {
@@ -406,11 +406,11 @@ pub unsafe fn set_integer<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn get_boolean<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut Fmi2Boolean,
-) -> c_int {
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Get, |i| {
@@ -419,7 +419,7 @@ pub unsafe fn get_boolean<M: Model>(
             for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
                 let mut one = [false];
                 i.get_boolean(std::slice::from_ref(vr), &mut one)?;
-                *slot = if one[0] { FMI2_TRUE } else { FMI2_FALSE };
+                *slot = if one[0] { fmi2True } else { fmi2False };
             }
             Ok(())
         })
@@ -431,17 +431,17 @@ pub unsafe fn get_boolean<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn set_boolean<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *const Fmi2Boolean,
-) -> c_int {
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Set, |i| {
             let values: Vec<bool> = slice(value, n, "value")?
                 .iter()
-                .map(|v| *v != FMI2_FALSE)
+                .map(|v| *v != fmi2False)
                 .collect();
             i.set_boolean(slice(vr, n, "vr")?, &values)
         })
@@ -453,11 +453,11 @@ pub unsafe fn set_boolean<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements.
 pub unsafe fn get_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *mut Fmi2String,
-) -> c_int {
+    value: *mut fmi2String,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::Get, |component| {
@@ -489,11 +489,11 @@ pub unsafe fn get_string<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `vr` and `value` NULL or `n` elements, each string NUL-terminated.
 pub unsafe fn set_string<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    value: *const Fmi2String,
-) -> c_int {
+    value: *const fmi2String,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::Set, |i| {
@@ -510,7 +510,7 @@ pub unsafe fn set_string<M: Model>(
 ///
 /// # Safety
 /// `c` as [`free_instance`]; `state` NULL or a valid pointer.
-pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -540,7 +540,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
 }
 
 /// The state behind `state`, if this instance handed it out and has not freed it.
-fn issued<'a, M: Model>(states: &[*mut Core<M>], state: Fmi2FmuState) -> CallResult<&'a Core<M>> {
+fn issued<'a, M: Model>(states: &[*mut Core<M>], state: fmi2FMUstate) -> CallResult<&'a Core<M>> {
     let wanted = state.cast::<Core<M>>();
     if !states.contains(&wanted) {
         return Err(Failure::refused(
@@ -555,7 +555,7 @@ fn issued<'a, M: Model>(states: &[*mut Core<M>], state: Fmi2FmuState) -> CallRes
 ///
 /// # Safety
 /// `c` as [`free_instance`].
-pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> c_int {
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -574,7 +574,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
 ///
 /// # Safety
 /// `c` as [`free_instance`]; `state` NULL or a valid pointer.
-pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -604,10 +604,10 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 /// # Safety
 /// `c` as [`free_instance`]; `size` NULL or valid.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
+    c: fmi2Component,
+    state: fmi2FMUstate,
     size: *mut usize,
-) -> c_int {
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -630,11 +630,11 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `bytes` NULL or `size` writable bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    bytes: *mut Fmi2Byte,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
     size: usize,
-) -> c_int {
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -662,11 +662,11 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `bytes` NULL or `size` readable bytes; `state` NULL or valid.
 pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: Fmi2Component,
-    bytes: *const Fmi2Byte,
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
     size: usize,
-    state: *mut Fmi2FmuState,
-) -> c_int {
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::FmuState, |component| {
@@ -699,14 +699,14 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 /// `c` as [`free_instance`]; arrays NULL or of the announced lengths.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn get_directional_derivative<M: Model>(
-    c: Fmi2Component,
-    unknown: *const u32,
+    c: fmi2Component,
+    unknown: *const fmi2ValueReference,
     n_unknown: usize,
-    known: *const u32,
+    known: *const fmi2ValueReference,
     n_known: usize,
     dv_known: *const f64,
     dv_unknown: *mut f64,
-) -> c_int {
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::GetDirectionalDerivative, |i| {
@@ -725,12 +725,12 @@ pub unsafe fn get_directional_derivative<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; arrays NULL or `n` elements.
 pub unsafe fn set_real_input_derivatives<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    order: *const c_int,
-    value: *const f64,
-) -> c_int {
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::SetRealInputDerivatives, |i| {
@@ -748,12 +748,12 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; arrays NULL or `n` elements.
 pub unsafe fn get_real_output_derivatives<M: Model>(
-    c: Fmi2Component,
-    vr: *const u32,
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
     n: usize,
-    order: *const c_int,
-    value: *mut f64,
-) -> c_int {
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_instance::<M>(c, Call::GetRealOutputDerivatives, |i| {
@@ -771,11 +771,11 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`].
 pub unsafe fn do_step<M: Model>(
-    c: Fmi2Component,
+    c: fmi2Component,
     time: f64,
     step: f64,
-    _no_prior: Fmi2Boolean,
-) -> c_int {
+    _no_prior: fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe { with_instance::<M>(c, Call::DoStep, |i| i.do_step(time, step)) }
 }
@@ -784,21 +784,29 @@ pub unsafe fn do_step<M: Model>(
 ///
 /// # Safety
 /// `c` as [`free_instance`].
-pub unsafe fn cancel_step<M: Model>(c: Fmi2Component) -> c_int {
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe { with_instance::<M>(c, Call::CancelStep, |_| Ok(())) }
 }
+
+/// Every `fmi2StatusKind` the standard defines; a caller may pass any integer.
+const STATUS_KINDS: [fmi2StatusKind; 4] = [
+    fmi2StatusKind::DO_STEP_STATUS,
+    fmi2StatusKind::PENDING_STATUS,
+    fmi2StatusKind::LAST_SUCCESSFUL_TIME,
+    fmi2StatusKind::TERMINATED,
+];
 
 /// The fmi2Get*Status family: `read` answers for the one kind it knows, others are fmi2Discard.
 ///
 /// # Safety
 /// `c` as [`free_instance`]; `value` NULL or valid.
 pub unsafe fn get_status<M: Model, T>(
-    c: Fmi2Component,
-    kind: c_int,
+    c: fmi2Component,
+    kind: fmi2StatusKind,
     value: *mut T,
-    read: impl FnOnce(&Instance<M>, Fmi2StatusKind) -> Option<T>,
-) -> c_int {
+    read: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>,
+) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         with_component::<M>(c, Call::GetStatus, |component| {
@@ -806,54 +814,58 @@ pub unsafe fn get_status<M: Model, T>(
             if !instance.core.state.allows(Call::GetStatus) {
                 return instance.run(Call::GetStatus, |_| Ok(()));
             }
-            let Some(kind) = Fmi2StatusKind::from_raw(kind) else {
+            if !STATUS_KINDS.contains(&kind) {
                 return instance.fail(
                     Call::GetStatus,
-                    Failure::refused(format!("unknown fmi2StatusKind {kind}")),
+                    Failure::refused(format!("unknown fmi2StatusKind {}", kind.0)),
                 );
-            };
+            }
             let Some(out) = value.as_mut() else {
                 return instance.fail(Call::GetStatus, Failure::refused("value pointer is NULL"));
             };
             match read(instance, kind) {
                 Some(answer) => {
                     *out = answer;
-                    Fmi2Status::Ok
+                    fmi2Status::OK
                 }
-                None => Fmi2Status::Discard,
+                None => fmi2Status::DISCARD,
             }
         })
     }
 }
 
 /// fmi2GetStatus: the status of the last (synchronous) step.
-pub fn status_of_last_step<M: Model>(i: &Instance<M>, kind: Fmi2StatusKind) -> Option<c_int> {
+pub fn status_of_last_step<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Status> {
     let status = match i.core.state {
-        State::StepFailed => Fmi2Status::Discard,
-        _ => Fmi2Status::Ok,
+        State::StepFailed => fmi2Status::DISCARD,
+        _ => fmi2Status::OK,
     };
-    (kind == Fmi2StatusKind::DoStepStatus).then_some(status as c_int)
+    (kind == fmi2StatusKind::DO_STEP_STATUS).then_some(status)
 }
 
 /// fmi2GetRealStatus: the last successful time.
-pub fn last_successful_time<M: Model>(i: &Instance<M>, kind: Fmi2StatusKind) -> Option<f64> {
-    (kind == Fmi2StatusKind::LastSuccessfulTime).then_some(i.core.time)
+pub fn last_successful_time<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<f64> {
+    (kind == fmi2StatusKind::LAST_SUCCESSFUL_TIME).then_some(i.core.time)
 }
 
 /// fmi2GetBooleanStatus: the model never ends a simulation by itself.
-pub fn terminated<M: Model>(_: &Instance<M>, kind: Fmi2StatusKind) -> Option<Fmi2Boolean> {
-    (kind == Fmi2StatusKind::Terminated).then_some(FMI2_FALSE)
+pub fn terminated<M: Model>(_: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
+    (kind == fmi2StatusKind::TERMINATED).then_some(fmi2False)
 }
 
 /// Gives every FMI 2.0 Co-Simulation function its `fmi2*` symbol for the model type `$model`.
 /// Only these symbols are exported by the cdylib.
+///
+/// Each function is checked at compile time against its type in `fmi-abi` (`fmi2GetRealTYPE`
+/// and so on), the same types the importer calls through, so a signature that strays from
+/// the standard does not build.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use super::*;
-            use ::std::ffi::{c_char, c_int};
+            use ::std::ffi::c_char;
             use $crate::abi::*;
             use $crate::exports as e;
             use $crate::state_machine::Call;
@@ -872,184 +884,187 @@ macro_rules! export_fmu {
             // caller's obligations are exactly those the FMI 2.0 standard states for the call.
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2Instantiate(
-                name: Fmi2String,
-                kind: c_int,
-                guid: Fmi2String,
-                resources: Fmi2String,
-                functions: *const Fmi2CallbackFunctions,
-                visible: Fmi2Boolean,
-                logging: Fmi2Boolean,
-            ) -> Fmi2Component {
+                name: fmi2String,
+                kind: fmi2Type,
+                guid: fmi2String,
+                resources: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging: fmi2Boolean,
+            ) -> fmi2Component {
                 unsafe {
                     e::instantiate::<M>(name, kind, guid, resources, functions, visible, logging)
                 }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
                 unsafe { e::free_instance::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Fmi2Component,
-                on: Fmi2Boolean,
+                c: fmi2Component,
+                on: fmi2Boolean,
                 n: usize,
-                categories: *const Fmi2String,
-            ) -> c_int {
+                categories: *const fmi2String,
+            ) -> fmi2Status {
                 unsafe { e::set_debug_logging::<M>(c, on, n, categories) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Fmi2Component,
-                tol_defined: Fmi2Boolean,
-                tol: f64,
-                start: f64,
-                stop_defined: Fmi2Boolean,
-                stop: f64,
-            ) -> c_int {
+                c: fmi2Component,
+                tol_defined: fmi2Boolean,
+                tol: fmi2Real,
+                start: fmi2Real,
+                stop_defined: fmi2Boolean,
+                stop: fmi2Real,
+            ) -> fmi2Status {
                 unsafe { e::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> c_int {
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
                 unsafe { e::simple::<M>(c, Call::EnterInitializationMode) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> c_int {
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
                 unsafe { e::simple::<M>(c, Call::ExitInitializationMode) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> c_int {
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
                 unsafe { e::simple::<M>(c, Call::Terminate) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> c_int {
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
                 unsafe { e::reset::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetReal(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut f64,
-            ) -> c_int {
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
                 unsafe { e::get_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetInteger(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut c_int,
-            ) -> c_int {
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
                 unsafe { e::get_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut Fmi2Boolean,
-            ) -> c_int {
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { e::get_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetString(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *mut Fmi2String,
-            ) -> c_int {
+                v: *mut fmi2String,
+            ) -> fmi2Status {
                 unsafe { e::get_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetReal(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const f64,
-            ) -> c_int {
+                v: *const fmi2Real,
+            ) -> fmi2Status {
                 unsafe { e::set_real::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetInteger(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const c_int,
-            ) -> c_int {
+                v: *const fmi2Integer,
+            ) -> fmi2Status {
                 unsafe { e::set_integer::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const Fmi2Boolean,
-            ) -> c_int {
+                v: *const fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { e::set_boolean::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetString(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                v: *const Fmi2String,
-            ) -> c_int {
+                v: *const fmi2String,
+            ) -> fmi2Status {
                 unsafe { e::set_string::<M>(c, vr, n, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: Fmi2Component,
-                s: *mut Fmi2FmuState,
-            ) -> c_int {
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { e::get_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, s: Fmi2FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { e::set_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: Fmi2Component,
-                s: *mut Fmi2FmuState,
-            ) -> c_int {
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { e::free_fmu_state::<M>(c, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Fmi2Component,
-                s: Fmi2FmuState,
+                c: fmi2Component,
+                s: fmi2FMUstate,
                 size: *mut usize,
-            ) -> c_int {
+            ) -> fmi2Status {
                 unsafe { e::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Fmi2Component,
-                s: Fmi2FmuState,
-                bytes: *mut Fmi2Byte,
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                bytes: *mut fmi2Byte,
                 size: usize,
-            ) -> c_int {
+            ) -> fmi2Status {
                 unsafe { e::serialize_fmu_state::<M>(c, s, bytes, size) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Fmi2Component,
-                bytes: *const Fmi2Byte,
+                c: fmi2Component,
+                bytes: *const fmi2Byte,
                 size: usize,
-                s: *mut Fmi2FmuState,
-            ) -> c_int {
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { e::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Fmi2Component,
-                unknown: *const u32,
+                c: fmi2Component,
+                unknown: *const fmi2ValueReference,
                 n_unknown: usize,
-                known: *const u32,
+                known: *const fmi2ValueReference,
                 n_known: usize,
-                dv_known: *const f64,
-                dv_unknown: *mut f64,
-            ) -> c_int {
+                dv_known: *const fmi2Real,
+                dv_unknown: *mut fmi2Real,
+            ) -> fmi2Status {
                 unsafe {
                     e::get_directional_derivative::<M>(
                         c, unknown, n_unknown, known, n_known, dv_known, dv_unknown,
@@ -1058,77 +1073,115 @@ macro_rules! export_fmu {
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                order: *const c_int,
-                v: *const f64,
-            ) -> c_int {
+                order: *const fmi2Integer,
+                v: *const fmi2Real,
+            ) -> fmi2Status {
                 unsafe { e::set_real_input_derivatives::<M>(c, vr, n, order, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Fmi2Component,
-                vr: *const u32,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
                 n: usize,
-                order: *const c_int,
-                v: *mut f64,
-            ) -> c_int {
+                order: *const fmi2Integer,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
                 unsafe { e::get_real_output_derivatives::<M>(c, vr, n, order, v) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2DoStep(
-                c: Fmi2Component,
-                t: f64,
-                h: f64,
-                no_prior: Fmi2Boolean,
-            ) -> c_int {
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { e::do_step::<M>(c, t, h, no_prior) }
             }
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> c_int {
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
                 unsafe { e::cancel_step::<M>(c) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                v: *mut c_int,
-            ) -> c_int {
-                unsafe { e::get_status::<M, c_int>(c, kind, v, e::status_of_last_step::<M>) }
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
+                unsafe { e::get_status::<M, fmi2Status>(c, kind, v, e::status_of_last_step::<M>) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                v: *mut f64,
-            ) -> c_int {
-                unsafe { e::get_status::<M, f64>(c, kind, v, e::last_successful_time::<M>) }
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                unsafe { e::get_status::<M, fmi2Real>(c, kind, v, e::last_successful_time::<M>) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                v: *mut c_int,
-            ) -> c_int {
-                unsafe { e::get_status::<M, c_int>(c, kind, v, |_, _| None) }
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                unsafe { e::get_status::<M, fmi2Integer>(c, kind, v, |_, _| None) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                v: *mut Fmi2Boolean,
-            ) -> c_int {
-                unsafe { e::get_status::<M, Fmi2Boolean>(c, kind, v, e::terminated::<M>) }
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { e::get_status::<M, fmi2Boolean>(c, kind, v, e::terminated::<M>) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                v: *mut Fmi2String,
-            ) -> c_int {
-                unsafe { e::get_status::<M, Fmi2String>(c, kind, v, |_, _| None) }
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                unsafe { e::get_status::<M, fmi2String>(c, kind, v, |_, _| None) }
             }
+
+            /// Every function above has the type the standard gives it.
+            const _: () = {
+                let _: fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
+                let _: fmi2GetVersionTYPE = fmi2GetVersion;
+                let _: fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
+                let _: fmi2InstantiateTYPE = fmi2Instantiate;
+                let _: fmi2FreeInstanceTYPE = fmi2FreeInstance;
+                let _: fmi2SetupExperimentTYPE = fmi2SetupExperiment;
+                let _: fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
+                let _: fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
+                let _: fmi2TerminateTYPE = fmi2Terminate;
+                let _: fmi2ResetTYPE = fmi2Reset;
+                let _: fmi2GetRealTYPE = fmi2GetReal;
+                let _: fmi2GetIntegerTYPE = fmi2GetInteger;
+                let _: fmi2GetBooleanTYPE = fmi2GetBoolean;
+                let _: fmi2GetStringTYPE = fmi2GetString;
+                let _: fmi2SetRealTYPE = fmi2SetReal;
+                let _: fmi2SetIntegerTYPE = fmi2SetInteger;
+                let _: fmi2SetBooleanTYPE = fmi2SetBoolean;
+                let _: fmi2SetStringTYPE = fmi2SetString;
+                let _: fmi2GetFMUstateTYPE = fmi2GetFMUstate;
+                let _: fmi2SetFMUstateTYPE = fmi2SetFMUstate;
+                let _: fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
+                let _: fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
+                let _: fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
+                let _: fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
+                let _: fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
+                let _: fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
+                let _: fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
+                let _: fmi2DoStepTYPE = fmi2DoStep;
+                let _: fmi2CancelStepTYPE = fmi2CancelStep;
+                let _: fmi2GetStatusTYPE = fmi2GetStatus;
+                let _: fmi2GetRealStatusTYPE = fmi2GetRealStatus;
+                let _: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
+                let _: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
+                let _: fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+            };
         }
     };
 }
@@ -1270,15 +1323,15 @@ mod tests {
         }
     }
 
-    type C = Fmi2Component;
+    type C = fmi2Component;
 
     fn new_instance(name: &str) -> C {
-        let callbacks = Fmi2CallbackFunctions {
+        let callbacks = fmi2CallbackFunctions {
             logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: std::ptr::null_mut(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
         };
         let name = CString::new(name).unwrap();
         let guid = CString::new(crate::guid::<Decay>()).unwrap();
@@ -1286,7 +1339,7 @@ mod tests {
         let c = unsafe {
             instantiate::<Decay>(
                 name.as_ptr(),
-                FMI2_CO_SIMULATION,
+                fmi2Type::CO_SIMULATION,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &callbacks,
@@ -1298,8 +1351,8 @@ mod tests {
         c
     }
 
-    fn ok(status: c_int) {
-        assert_eq!(status, Fmi2Status::Ok as c_int);
+    fn ok(status: fmi2Status) {
+        assert_eq!(status, fmi2Status::OK);
     }
 
     fn init(c: C) {
@@ -1318,12 +1371,12 @@ mod tests {
         value[0]
     }
 
-    fn set(c: C, vr: u32, value: f64) -> c_int {
+    fn set(c: C, vr: u32, value: f64) -> fmi2Status {
         // SAFETY: one reference, one value.
         unsafe { set_real::<Decay>(c, &vr, 1, &value) }
     }
 
-    fn step(c: C, time: f64, h: f64) -> c_int {
+    fn step(c: C, time: f64, h: f64) -> fmi2Status {
         // SAFETY: `c` is a live component.
         unsafe { do_step::<Decay>(c, time, h, 0) }
     }
@@ -1361,7 +1414,7 @@ mod tests {
     #[test]
     fn a_call_in_the_wrong_state_is_an_error_with_a_message_and_changes_nothing() {
         let c = new_instance("early");
-        assert_eq!(step(c, 0.0, 0.1), Fmi2Status::Error as c_int);
+        assert_eq!(step(c, 0.0, 0.1), fmi2Status::ERROR);
         assert!(
             messages(c)
                 .iter()
@@ -1378,7 +1431,7 @@ mod tests {
         ok(set(c, 4, 0.15));
         init(c);
         ok(step(c, 0.0, 0.1));
-        assert_eq!(step(c, 0.1, 0.1), Fmi2Status::Error as c_int);
+        assert_eq!(step(c, 0.1, 0.1), fmi2Status::ERROR);
         assert!(
             messages(c)
                 .iter()
@@ -1386,7 +1439,7 @@ mod tests {
         );
         assert_eq!(
             step(c, 0.1, 0.1),
-            Fmi2Status::Error as c_int,
+            fmi2Status::ERROR,
             "Error state refuses steps"
         );
         // SAFETY: live component.
@@ -1403,15 +1456,15 @@ mod tests {
         init(c);
         ok(step(c, 0.0, 0.1));
         let before = get(c, 3);
-        assert_eq!(set(c, 2, f64::NAN), Fmi2Status::Error as c_int);
-        assert_eq!(set(c, 2, f64::INFINITY), Fmi2Status::Error as c_int);
-        assert_eq!(set(c, 99, 1.0), Fmi2Status::Error as c_int);
+        assert_eq!(set(c, 2, f64::NAN), fmi2Status::ERROR);
+        assert_eq!(set(c, 2, f64::INFINITY), fmi2Status::ERROR);
+        assert_eq!(set(c, 99, 1.0), fmi2Status::ERROR);
         assert_eq!(
             set(c, 0, 3.0),
-            Fmi2Status::Error as c_int,
+            fmi2Status::ERROR,
             "fixed parameter after init"
         );
-        assert_eq!(set(c, 3, 3.0), Fmi2Status::Error as c_int, "an output");
+        assert_eq!(set(c, 3, 3.0), fmi2Status::ERROR, "an output");
         assert!(
             messages(c)
                 .iter()
@@ -1421,13 +1474,13 @@ mod tests {
         assert_eq!(get(c, 3), before * (-0.2f64).exp());
         assert_eq!(
             step(c, 0.5, 0.1),
-            Fmi2Status::Error as c_int,
+            fmi2Status::ERROR,
             "wrong communication point"
         );
         // SAFETY: NULL arrays with a non-zero length are refused, not dereferenced.
         assert_eq!(
             unsafe { get_real::<Decay>(c, std::ptr::null(), 1, std::ptr::null_mut()) },
-            Fmi2Status::Error as c_int
+            fmi2Status::ERROR
         );
         free(c);
     }
@@ -1438,7 +1491,7 @@ mod tests {
         init(c);
         ok(set(c, 2, 0.5));
         ok(step(c, 0.0, 0.1));
-        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: live component and a valid out-pointer (for all calls below).
         unsafe {
             ok(get_fmu_state::<Decay>(c, &mut state));
@@ -1446,7 +1499,7 @@ mod tests {
             let reference = get(c, 3);
             let mut size = 0usize;
             ok(serialized_fmu_state_size::<Decay>(c, state, &mut size));
-            let mut bytes = vec![0 as Fmi2Byte; size];
+            let mut bytes = vec![0 as fmi2Byte; size];
             ok(serialize_fmu_state::<Decay>(
                 c,
                 state,
@@ -1458,7 +1511,7 @@ mod tests {
             assert_eq!(get(c, 3).to_bits(), reference.to_bits());
 
             let other = new_instance("resumed");
-            let mut restored: Fmi2FmuState = std::ptr::null_mut();
+            let mut restored: fmi2FMUstate = std::ptr::null_mut();
             ok(deserialize_fmu_state::<Decay>(
                 other,
                 bytes.as_ptr(),
@@ -1470,15 +1523,15 @@ mod tests {
             assert_eq!(get(other, 3).to_bits(), reference.to_bits());
 
             bytes[size / 2] ^= 0x10;
-            let mut bad: Fmi2FmuState = std::ptr::null_mut();
+            let mut bad: fmi2FMUstate = std::ptr::null_mut();
             assert_eq!(
                 deserialize_fmu_state::<Decay>(other, bytes.as_ptr(), size, &mut bad),
-                Fmi2Status::Error as c_int
+                fmi2Status::ERROR
             );
             assert!(bad.is_null());
             assert_eq!(
                 set_fmu_state::<Decay>(other, state),
-                Fmi2Status::Error as c_int,
+                fmi2Status::ERROR,
                 "a state of another instance"
             );
             ok(free_fmu_state::<Decay>(c, &mut state));
@@ -1490,18 +1543,18 @@ mod tests {
 
     #[test]
     fn a_wrong_guid_gives_null() {
-        let callbacks = Fmi2CallbackFunctions {
+        let callbacks = fmi2CallbackFunctions {
             logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: std::ptr::null_mut(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
         };
         // SAFETY: valid strings and struct.
         let c = unsafe {
             instantiate::<Decay>(
                 c"x".as_ptr(),
-                FMI2_CO_SIMULATION,
+                fmi2Type::CO_SIMULATION,
                 c"{wrong}".as_ptr(),
                 std::ptr::null(),
                 &callbacks,
@@ -1514,7 +1567,7 @@ mod tests {
         let c = unsafe {
             instantiate::<Decay>(
                 c"x".as_ptr(),
-                FMI2_CO_SIMULATION,
+                fmi2Type::CO_SIMULATION,
                 c"{wrong}".as_ptr(),
                 std::ptr::null(),
                 std::ptr::null(),

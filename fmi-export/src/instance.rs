@@ -4,7 +4,6 @@
 //! call means (state checks, value-reference checks, start values, time bookkeeping, FMU states)
 //! happens here, so it can be tested without a C caller.
 
-use crate::abi::Fmi2Status;
 use crate::guid::guid;
 use crate::logging::{Category, Log};
 use crate::model::{Model, ModelError};
@@ -12,13 +11,14 @@ use crate::resource::resource_path;
 use crate::snapshot;
 use crate::state_machine::{Call, State};
 use crate::variables::{BaseType, Causality, Kind, SetPhase, Variable};
+use fmi_abi::fmi2::fmi2Status;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Why a call failed, and what that does to the instance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
-    pub status: Fmi2Status,
+    pub status: fmi2Status,
     pub message: String,
     /// Whether the instance moves to the Error/Fatal/StepFailed state (a failed computation), or
     /// stays where it was (a refused argument or call sequence).
@@ -29,7 +29,7 @@ impl Failure {
     /// A refused call: fmi2Error, the instance is left as it was.
     pub fn refused(message: impl Into<String>) -> Self {
         Failure {
-            status: Fmi2Status::Error,
+            status: fmi2Status::ERROR,
             message: message.into(),
             changes_state: false,
         }
@@ -39,9 +39,9 @@ impl Failure {
 impl From<ModelError> for Failure {
     fn from(error: ModelError) -> Self {
         let status = match error {
-            ModelError::Invalid(_) => Fmi2Status::Error,
-            ModelError::Discard(_) => Fmi2Status::Discard,
-            ModelError::Fatal(_) => Fmi2Status::Fatal,
+            ModelError::Invalid(_) => fmi2Status::ERROR,
+            ModelError::Discard(_) => fmi2Status::DISCARD,
+            ModelError::Fatal(_) => fmi2Status::FATAL,
         };
         Failure {
             status,
@@ -226,7 +226,7 @@ impl<M: Model> Instance<M> {
         &mut self,
         call: Call,
         body: impl FnOnce(&mut Self) -> CallResult<()>,
-    ) -> Fmi2Status {
+    ) -> fmi2Status {
         self.log.call(call.name());
         if !self.core.state.allows(call) {
             let message = format!(
@@ -235,25 +235,25 @@ impl<M: Model> Instance<M> {
                 call.name(),
                 self.core.state.name()
             );
-            self.log.status(Fmi2Status::Error, &message);
-            return Fmi2Status::Error;
+            self.log.status(fmi2Status::ERROR, &message);
+            return fmi2Status::ERROR;
         }
         match body(self) {
-            Ok(()) => Fmi2Status::Ok,
+            Ok(()) => fmi2Status::OK,
             Err(failure) => self.fail(call, failure),
         }
     }
 
     /// Logs a failure and applies its state change.
     #[cold]
-    pub fn fail(&mut self, call: Call, failure: Failure) -> Fmi2Status {
+    pub fn fail(&mut self, call: Call, failure: Failure) -> fmi2Status {
         let message = format!("{}: {}: {}", self.name, call.name(), failure.message);
         self.log.status(failure.status, &message);
         if failure.changes_state {
             self.core.state = match failure.status {
-                Fmi2Status::Fatal => State::Fatal,
-                Fmi2Status::Error => State::Error,
-                Fmi2Status::Discard if call == Call::DoStep => State::StepFailed,
+                fmi2Status::FATAL => State::Fatal,
+                fmi2Status::ERROR => State::Error,
+                fmi2Status::DISCARD if call == Call::DoStep => State::StepFailed,
                 _ => self.core.state,
             };
         }

@@ -1,14 +1,18 @@
 //! The FMI 2.0 Co-Simulation C ABI, written once, generic over a [`Model`].
 //!
 //! An FMU crate implements [`Model`] (its variables, equations and state) and says
-//! `fmi_export::export_fmu!(MyModel);`. This crate supplies everything else: the C types, the
-//! state machine, value-reference checks, logging, FMU state get/set/serialize, `catch_unwind`
+//! `fmi_export::export_fmu!(MyModel);`. This crate supplies everything else: the C functions
+//! (of the types `fmi-abi` declares, checked at compile time), the state machine, value-reference checks, logging, FMU state get/set/serialize, `catch_unwind`
 //! around every call, and the modelDescription.xml generated from the same variable table.
 //! It knows nothing of suspensions.
 
+pub use fmi_abi;
 pub use modeldesc;
 
-pub mod abi;
+/// The FMI 2.0 C types, under the standard's names (the `fmi-abi` crate's, which the importer
+/// uses too).
+pub use fmi_abi::fmi2 as abi;
+
 pub mod describe;
 pub mod exports;
 pub mod guid;

@@ -1,6 +1,8 @@
 //! Messages to the importer's logger, honouring `loggingOn` and the declared log categories.
 
-use crate::abi::{Fmi2CallbackFunctions, Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
+use fmi_abi::fmi2::{
+    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status,
+};
 use std::cell::{Cell, RefCell};
 use std::collections::VecDeque;
 use std::ffi::CString;
@@ -61,13 +63,13 @@ impl Category {
         1 << (self as u8)
     }
 
-    fn for_status(status: Fmi2Status) -> Self {
+    fn for_status(status: fmi2Status) -> Self {
         match status {
-            Fmi2Status::Warning => Category::StatusWarning,
-            Fmi2Status::Discard => Category::StatusDiscard,
-            Fmi2Status::Error => Category::StatusError,
-            Fmi2Status::Fatal => Category::StatusFatal,
-            Fmi2Status::Ok | Fmi2Status::Pending => Category::Events,
+            fmi2Status::WARNING => Category::StatusWarning,
+            fmi2Status::DISCARD => Category::StatusDiscard,
+            fmi2Status::ERROR => Category::StatusError,
+            fmi2Status::FATAL => Category::StatusFatal,
+            _ => Category::Events,
         }
     }
 }
@@ -78,8 +80,8 @@ impl Category {
 /// nothing. Everything else is reported only while logging is on and its category is enabled.
 #[derive(Debug)]
 pub struct Log {
-    logger: Fmi2CallbackLogger,
-    environment: Fmi2ComponentEnvironment,
+    logger: Option<fmi2CallbackLogger>,
+    environment: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: Cell<u8>,
     /// Without a logger callback, the last messages are kept here instead of being lost.
@@ -95,10 +97,10 @@ unsafe impl Send for Log {}
 
 impl Log {
     /// Copies what it needs from the callbacks: the caller may free its struct afterwards.
-    pub fn new(callbacks: &Fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(callbacks: &fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
         let log = Log {
             logger: callbacks.logger,
-            environment: callbacks.component_environment,
+            environment: callbacks.componentEnvironment,
             instance_name: c_string(instance_name),
             enabled: Cell::new(0),
             kept: RefCell::default(),
@@ -151,15 +153,15 @@ impl Log {
 
     /// A model event, shown when `logEvents` is on.
     pub fn event(&self, message: &str) {
-        self.emit(Fmi2Status::Ok, Category::Events, message);
+        self.emit(fmi2Status::OK, Category::Events, message);
     }
 
     pub fn warning(&self, message: &str) {
-        self.emit(Fmi2Status::Warning, Category::StatusWarning, message);
+        self.emit(fmi2Status::WARNING, Category::StatusWarning, message);
     }
 
     /// A message that goes with a returned status.
-    pub fn status(&self, status: Fmi2Status, message: &str) {
+    pub fn status(&self, status: fmi2Status, message: &str) {
         self.emit(status, Category::for_status(status), message);
     }
 
@@ -168,13 +170,13 @@ impl Log {
     #[inline]
     pub fn call(&self, message: &str) {
         if self.is_enabled(Category::Calls) {
-            self.emit(Fmi2Status::Ok, Category::Calls, message);
+            self.emit(fmi2Status::OK, Category::Calls, message);
         }
     }
 
     #[cold]
-    fn emit(&self, status: Fmi2Status, category: Category, message: &str) {
-        let always = matches!(status, Fmi2Status::Error | Fmi2Status::Fatal);
+    fn emit(&self, status: fmi2Status, category: Category, message: &str) {
+        let always = matches!(status, fmi2Status::ERROR | fmi2Status::FATAL);
         if !(always || self.is_enabled(category)) {
             return;
         }
@@ -184,11 +186,7 @@ impl Log {
             if kept.len() == KEPT_MESSAGES {
                 kept.pop_front();
             }
-            kept.push_back(format!(
-                "[{}] [{}] {message}",
-                status.name(),
-                category.name()
-            ));
+            kept.push_back(format!("[{status}] [{}] {message}", category.name()));
             return;
         };
         let category = c_string(category.name());
@@ -203,7 +201,7 @@ impl Log {
             logger(
                 self.environment,
                 self.instance_name.as_ptr(),
-                status as std::ffi::c_int,
+                status,
                 category.as_ptr(),
                 format.as_ptr(),
             );

@@ -14,7 +14,7 @@ use fmi_export::abi::*;
 use fmi_export::exports as x;
 use fmi_export::state_machine::Call;
 use fmi_export::{BaseType, Causality, Kind, Model, Variability, Variable};
-use std::ffi::{CString, c_int};
+use std::ffi::CString;
 use std::marker::PhantomData;
 
 pub mod state;
@@ -230,11 +230,11 @@ fn good_real(v: &Variable, rng: &mut Rng) -> f64 {
 
 /// The driver: one instance of `M`, its FMU states, and what the test expects of both.
 pub struct Driver<M: Model> {
-    c: Fmi2Component,
+    c: fmi2Component,
     pub shadow: Shadow,
-    states: Vec<(Fmi2FmuState, Shadow)>,
+    states: Vec<(fmi2FMUstate, Shadow)>,
     serialized: Vec<(Vec<u8>, Shadow)>,
-    freed_states: Vec<Fmi2FmuState>,
+    freed_states: Vec<fmi2FMUstate>,
     foreign: Vec<Vec<u8>>,
     table: Table,
     poisons: Vec<Poison>,
@@ -244,18 +244,18 @@ pub struct Driver<M: Model> {
     _model: PhantomData<M>,
 }
 
-fn callbacks() -> Fmi2CallbackFunctions {
-    Fmi2CallbackFunctions {
+fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
         logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
     }
 }
 
 /// A new instance of `M` as an importer makes one, without a logger (messages are kept).
-pub fn instantiate<M: Model>(name: &str) -> Fmi2Component {
+pub fn instantiate<M: Model>(name: &str) -> fmi2Component {
     let name = CString::new(name).unwrap();
     let guid = CString::new(fmi_export::guid::<M>()).unwrap();
     let callbacks = callbacks();
@@ -263,21 +263,21 @@ pub fn instantiate<M: Model>(name: &str) -> Fmi2Component {
     let c = unsafe {
         x::instantiate::<M>(
             name.as_ptr(),
-            FMI2_CO_SIMULATION,
+            fmi2Type::CO_SIMULATION,
             guid.as_ptr(),
             std::ptr::null(),
             &callbacks,
-            FMI2_FALSE,
-            FMI2_FALSE,
+            fmi2False,
+            fmi2False,
         )
     };
     assert!(!c.is_null(), "fmi2Instantiate returned NULL");
     c
 }
 
-const OK: c_int = Fmi2Status::Ok as c_int;
-const DISCARD: c_int = Fmi2Status::Discard as c_int;
-const ERROR: c_int = Fmi2Status::Error as c_int;
+const OK: fmi2Status = fmi2Status::OK;
+const DISCARD: fmi2Status = fmi2Status::DISCARD;
+const ERROR: fmi2Status = fmi2Status::ERROR;
 
 impl<M: Model> Driver<M> {
     /// `foreign` are serialized states of another FMU, to be refused.
@@ -298,7 +298,7 @@ impl<M: Model> Driver<M> {
         }
     }
 
-    pub fn component(&self) -> Fmi2Component {
+    pub fn component(&self) -> fmi2Component {
         self.c
     }
 
@@ -313,10 +313,10 @@ impl<M: Model> Driver<M> {
     fn check(
         &mut self,
         what: String,
-        expect: &[c_int],
+        expect: &[fmi2Status],
         wrong_state: bool,
-        call: impl FnOnce() -> c_int,
-    ) -> c_int {
+        call: impl FnOnce() -> fmi2Status,
+    ) -> fmi2Status {
         let (before, _) = self.emitted();
         let status = call();
         self.tally.calls += 1;
@@ -349,7 +349,7 @@ impl<M: Model> Driver<M> {
     /// What a getter may answer: with a parameter initialization refuses (during initialization
     /// or in the Error state it led to), computed values cannot be had, and saying so
     /// (fmi2Error) is right.
-    fn computable(&self) -> &'static [c_int] {
+    fn computable(&self) -> &'static [fmi2Status] {
         let init_or_error = matches!(self.shadow.state, S::Init | S::Error);
         if init_or_error && !self.shadow.poisoned.is_empty() {
             &[OK, ERROR]
@@ -359,7 +359,7 @@ impl<M: Model> Driver<M> {
     }
 
     /// A call that must be refused: fmi2Error, a message, and no change of state.
-    fn refused(&mut self, what: String, wrong_state: bool, call: impl FnOnce() -> c_int) {
+    fn refused(&mut self, what: String, wrong_state: bool, call: impl FnOnce() -> fmi2Status) {
         self.tally.illegal += 1;
         self.check(what, &[ERROR], wrong_state, call);
     }
@@ -369,9 +369,9 @@ impl<M: Model> Driver<M> {
         &mut self,
         call: Call,
         what: String,
-        ok: &[c_int],
-        body: impl FnOnce() -> c_int,
-    ) -> Option<c_int> {
+        ok: &[fmi2Status],
+        body: impl FnOnce() -> fmi2Status,
+    ) -> Option<fmi2Status> {
         if allowed(self.shadow.state, call) {
             Some(self.check(what, ok, false, body))
         } else {
@@ -445,7 +445,7 @@ impl<M: Model> Driver<M> {
     fn exit_init(&mut self) {
         let c = self.c;
         let poisoned = !self.shadow.poisoned.is_empty();
-        let expect: &[c_int] = if poisoned { &[ERROR] } else { &[OK] };
+        let expect: &[fmi2Status] = if poisoned { &[ERROR] } else { &[OK] };
         // SAFETY: live component.
         let status = self.legal(
             Call::ExitInitializationMode,
@@ -529,7 +529,7 @@ impl<M: Model> Driver<M> {
 
     fn debug_logging(&mut self) {
         let c = self.c;
-        let on = c_int::from(self.rng.chance(0.3));
+        let on = fmi2Boolean::from(self.rng.chance(0.3));
         if self.rng.chance(0.3) {
             let bogus = [c"noSuchCategory".as_ptr()];
             // SAFETY: one valid C string.
@@ -597,7 +597,7 @@ impl<M: Model> Driver<M> {
                 )
             }
             Kind::Boolean { .. } => {
-                let value = c_int::from(self.rng.chance(0.5));
+                let value = fmi2Boolean::from(self.rng.chance(0.5));
                 // SAFETY: one reference, one value.
                 self.legal(
                     Call::Set,
@@ -695,7 +695,7 @@ impl<M: Model> Driver<M> {
             }
             _ => {
                 let vr = self.table.unknown_vr(v.kind.base_type(), &mut self.rng);
-                let value = FMI2_TRUE;
+                let value = fmi2True;
                 // SAFETY: one reference, one value.
                 self.refused(
                     format!("fmi2SetBoolean(unknown {vr})"),
@@ -749,7 +749,7 @@ impl<M: Model> Driver<M> {
         let n = vrs.len();
         let what = format!("fmi2Get{base:?}({vrs:?})");
         let ptr = vrs.as_ptr();
-        let run = |d: &mut Self, body: &mut dyn FnMut() -> c_int| {
+        let run = |d: &mut Self, body: &mut dyn FnMut() -> fmi2Status| {
             if bad {
                 let wrong = !allowed(d.shadow.state, Call::Get);
                 d.refused(what.clone(), wrong, body);
@@ -794,7 +794,7 @@ impl<M: Model> Driver<M> {
         let c = self.c;
         let update = !self.states.is_empty() && self.rng.chance(0.3);
         let at = self.rng.below(self.states.len());
-        let mut slot: Fmi2FmuState = if update {
+        let mut slot: fmi2FMUstate = if update {
             self.states[at].0
         } else {
             std::ptr::null_mut()
@@ -816,10 +816,10 @@ impl<M: Model> Driver<M> {
 
     /// A pointer that is not a live state of this instance: a freed one (unless its address
     /// was reused by a newer state), else an address no allocation returns.
-    fn stale_state(&self) -> Fmi2FmuState {
-        let live = |p: &Fmi2FmuState| self.states.iter().any(|(s, _)| s == p);
+    fn stale_state(&self) -> fmi2FMUstate {
+        let live = |p: &fmi2FMUstate| self.states.iter().any(|(s, _)| s == p);
         let stale = self.freed_states.iter().rev().find(|p| !live(p));
-        stale.copied().unwrap_or(0x40usize as Fmi2FmuState)
+        stale.copied().unwrap_or(0x40usize as fmi2FMUstate)
     }
 
     fn set_state(&mut self) {
@@ -891,7 +891,7 @@ impl<M: Model> Driver<M> {
         {
             return;
         }
-        let mut bytes = vec![0 as Fmi2Byte; size];
+        let mut bytes = vec![0 as fmi2Byte; size];
         if self.rng.chance(0.2) && size > 1 {
             // SAFETY: the buffer holds `size` bytes; the FMU is told one byte fewer.
             self.refused(
@@ -924,7 +924,7 @@ impl<M: Model> Driver<M> {
         };
         if self.rng.chance(0.5) {
             let damaged = damage(&bytes, &self.foreign, &mut self.rng);
-            let mut out: Fmi2FmuState = std::ptr::null_mut();
+            let mut out: fmi2FMUstate = std::ptr::null_mut();
             // SAFETY: `damaged.len()` readable bytes and a valid out-pointer.
             self.refused(
                 format!("fmi2DeSerializeFMUstate({} damaged bytes)", damaged.len()),
@@ -941,7 +941,7 @@ impl<M: Model> Driver<M> {
             assert!(out.is_null(), "a refused state is not handed out");
             return;
         }
-        let mut out: Fmi2FmuState = std::ptr::null_mut();
+        let mut out: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: `bytes.len()` readable bytes and a valid out-pointer.
         if self
             .legal(
@@ -1001,7 +1001,7 @@ impl<M: Model> Driver<M> {
             return;
         }
         let mut time = f64::NAN;
-        let kind = 2; // fmi2LastSuccessfulTime
+        let kind = fmi2StatusKind::LAST_SUCCESSFUL_TIME;
         // SAFETY: a valid out-pointer.
         let status = self.legal(
             Call::GetStatus,
@@ -1092,9 +1092,9 @@ fn damage(bytes: &[u8], foreign: &[Vec<u8>], rng: &mut Rng) -> Vec<u8> {
 
 /// A fixed legal run (initialize, then steps with a pattern of input values), returning the
 /// bits of every Real output after each step: the fingerprint of "behaves as a new instance".
-pub fn reference_run<M: Model>(c: Fmi2Component, steps: usize) -> Vec<u64> {
+pub fn reference_run<M: Model>(c: fmi2Component, steps: usize) -> Vec<u64> {
     let table = Table::of::<M>();
-    let ok = |status: c_int, what: &str| assert_eq!(status, OK, "{what}");
+    let ok = |status: fmi2Status, what: &str| assert_eq!(status, OK, "{what}");
     let mut bits = Vec::new();
     // SAFETY: `c` is a live component in the Instantiated state; arrays match their lengths.
     unsafe {
@@ -1128,13 +1128,13 @@ pub fn foreign_states() -> Vec<Vec<u8>> {
 pub fn serialized_state<M: Model>() -> Vec<u8> {
     let c = instantiate::<M>("foreign");
     reference_run::<M>(c, 3);
-    let mut state: Fmi2FmuState = std::ptr::null_mut();
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
     let mut size = 0usize;
     // SAFETY: live component and valid out-pointers.
     let bytes = unsafe {
         assert_eq!(x::get_fmu_state::<M>(c, &mut state), OK);
         assert_eq!(x::serialized_fmu_state_size::<M>(c, state, &mut size), OK);
-        let mut bytes = vec![0 as Fmi2Byte; size];
+        let mut bytes = vec![0 as fmi2Byte; size];
         assert_eq!(
             x::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size),
             OK

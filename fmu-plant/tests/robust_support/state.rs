@@ -5,10 +5,9 @@ use super::{instantiate, reference_run, serialized_state};
 use fmi_export::Model;
 use fmi_export::abi::*;
 use fmi_export::exports as x;
-use std::ffi::c_int;
 
-const ERROR: c_int = Fmi2Status::Error as c_int;
-const OK: c_int = Fmi2Status::Ok as c_int;
+const ERROR: fmi2Status = fmi2Status::ERROR;
+const OK: fmi2Status = fmi2Status::OK;
 
 /// FNV-1a over `bytes` from `seed`, as the published algorithm (64-bit prime 0x100000001b3).
 fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
@@ -18,15 +17,15 @@ fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
 }
 
 /// Deserializes `bytes` into `c`; returns the status and the state handed out (NULL if none).
-fn deserialize<M: Model>(c: Fmi2Component, bytes: &[u8]) -> (c_int, Fmi2FmuState) {
-    let mut state: Fmi2FmuState = std::ptr::null_mut();
+fn deserialize<M: Model>(c: fmi2Component, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: `bytes.len()` readable bytes and a valid out-pointer.
     let status =
         unsafe { x::deserialize_fmu_state::<M>(c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
     (status, state)
 }
 
-fn refused<M: Model>(c: Fmi2Component, bytes: &[u8], what: &str) {
+fn refused<M: Model>(c: fmi2Component, bytes: &[u8], what: &str) {
     // SAFETY: live component; the log reference is dropped before the next call.
     let before = unsafe { x::log::<M>(c) }.unwrap().emitted();
     let (status, state) = deserialize::<M>(c, bytes);
@@ -100,10 +99,15 @@ pub fn payload_garbage_under_a_valid_checksum_is_refused_or_harmless<M: Model>()
         unsafe {
             assert_eq!(x::set_fmu_state::<M>(c, state), OK);
             let mut time = f64::NAN;
-            let status = x::get_status::<M, f64>(c, 2, &mut time, x::last_successful_time::<M>);
+            let status = x::get_status::<M, f64>(
+                c,
+                fmi2StatusKind::LAST_SUCCESSFUL_TIME,
+                &mut time,
+                x::last_successful_time::<M>,
+            );
             if status == OK && time.is_finite() {
                 let step = x::do_step::<M>(c, time, 1e-3, 0);
-                assert!(step <= Fmi2Status::Error as c_int, "status {step}");
+                assert!(step.0 <= fmi2Status::ERROR.0, "status {step}");
             }
             let mut state = state;
             assert_eq!(x::free_fmu_state::<M>(c, &mut state), OK);

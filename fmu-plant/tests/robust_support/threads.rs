@@ -6,14 +6,13 @@ use fmi_export::abi::*;
 use fmi_export::exports as x;
 use fmi_export::state_machine::Call;
 use fmi_export::{Causality, Kind, Model, Variability};
-use std::ffi::c_int;
 use std::marker::PhantomData;
 
-const OK: c_int = Fmi2Status::Ok as c_int;
+const OK: fmi2Status = fmi2Status::OK;
 
 /// One instance with its own parameters and input pattern, advanced one step at a time.
 struct Run<M: Model> {
-    c: Fmi2Component,
+    c: fmi2Component,
     seed: u64,
     step: usize,
     outputs: Vec<u32>,
