@@ -22,6 +22,8 @@ pub mod model;
 pub mod resource;
 pub mod snapshot;
 pub mod state_machine;
+#[cfg(feature = "testkit")]
+pub mod testkit;
 pub mod units;
 pub mod variables;
 

@@ -1,12 +1,9 @@
 //! SuspensionController.fmu against a careless importer: random FMI call sequences through the
-//! C functions (the harness is shared with the plant's tests), damaged serialized states.
+//! C functions (the export layer's test kit, as for the plant), damaged serialized states.
 
-#[path = "../../fmu-plant/tests/robust_support/mod.rs"]
-mod robust_support;
-
+use fmi_export::testkit::{Poison, foreign_states, fuzz, state};
 use fmu_controller::SuspensionController;
 use fmu_controller::fmu::vr;
-use robust_support::{Poison, foreign_states, fuzz, state};
 
 type M = SuspensionController;
 

@@ -1,14 +1,11 @@
 //! 64 controller instances stepped from 2 threads: bit-identical to running them one by one.
 
-#[path = "../../fmu-plant/tests/robust_support/mod.rs"]
-mod robust_support;
-
 use fmu_controller::SuspensionController;
 
 #[test]
 fn sixty_four_instances_on_two_threads_match_sequential_runs_bit_for_bit() {
     let (sequential, threaded) =
-        robust_support::threads::sequential_and_threaded::<SuspensionController>(64, 60);
+        fmi_export::testkit::threads::sequential_and_threaded::<SuspensionController>(64, 60);
     assert_eq!(sequential.len(), 64);
     assert!(
         sequential.windows(2).any(|w| w[0] != w[1]),

@@ -2,12 +2,9 @@
 //! functions, damaged serialized states. Never a crash or an escaped panic; every illegal call
 //! is fmi2Error with a message; after fmi2Reset the instance behaves as a new one.
 
-#[path = "robust_support/mod.rs"]
-mod robust_support;
-
+use fmi_export::testkit::{Poison, foreign_states, fuzz};
 use fmu_plant::QuarterCar;
 use fmu_plant::fmu::vr;
-use robust_support::{Poison, foreign_states, fuzz};
 
 #[test]
 fn random_call_sequences_follow_the_fmi_state_table() {

@@ -1,10 +1,7 @@
-//! QuarterCar.fmu against damaged serialized FMU states (see `robust_support::state`).
+//! QuarterCar.fmu against damaged serialized FMU states (see `fmi_export::testkit::state`).
 
-#[path = "robust_support/mod.rs"]
-mod robust_support;
-
+use fmi_export::testkit::state;
 use fmu_plant::QuarterCar;
-use robust_support::state;
 
 #[test]
 fn every_truncation_and_every_bit_flip_is_refused() {

@@ -1,14 +1,11 @@
 //! 64 QuarterCar instances stepped from 2 threads: bit-identical to running them one by one.
 
-#[path = "robust_support/mod.rs"]
-mod robust_support;
-
 use fmu_plant::QuarterCar;
 
 #[test]
 fn sixty_four_instances_on_two_threads_match_sequential_runs_bit_for_bit() {
     let (sequential, threaded) =
-        robust_support::threads::sequential_and_threaded::<QuarterCar>(64, 60);
+        fmi_export::testkit::threads::sequential_and_threaded::<QuarterCar>(64, 60);
     assert_eq!(sequential.len(), 64);
     assert!(sequential.iter().all(|bits| bits.len() > 60));
     assert!(

@@ -1,10 +1,11 @@
 //! fmi2DeSerializeFMUstate against truncated, corrupted and foreign bytes: every one is
 //! fmi2Error with a message and hands out no state; the intact bytes still resume exactly.
 
-use super::{instantiate, reference_run, serialized_state};
-use fmi_export::Model;
-use fmi_export::abi::*;
-use fmi_export::exports as x;
+use super::rng::Rng;
+use super::run::{instantiate, reference_run, serialized_state};
+use crate::Model;
+use crate::abi::*;
+use crate::exports as x;
 
 const ERROR: fmi2Status = fmi2Status::ERROR;
 const OK: fmi2Status = fmi2Status::OK;
@@ -57,7 +58,7 @@ pub fn every_truncation_and_every_bit_flip_is_refused<M: Model>() {
     let mut longer = bytes.clone();
     longer.push(0);
     refused::<M>(c, &longer, "a trailing byte");
-    let foreign = fmi_export::snapshot::encode("{another-model}", &vec![0u8; 40]).unwrap();
+    let foreign = crate::snapshot::encode("{another-model}", &vec![0u8; 40]).unwrap();
     refused::<M>(c, &foreign, "a state of another model");
     // The intact bytes still resume, and exactly where the source instance was.
     let (status, state) = deserialize::<M>(c, &bytes);
@@ -76,7 +77,7 @@ pub fn payload_garbage_under_a_valid_checksum_is_refused_or_harmless<M: Model>()
     // Header: 8 bytes marker, 4 bytes GUID length, the GUID, 8 bytes payload length.
     let guid_len = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
     let payload = 12 + guid_len + 8..bytes.len() - 8;
-    let mut rng = super::Rng::new(7);
+    let mut rng = Rng::new(7);
     let (mut refused_count, mut accepted) = (0, 0);
     for _ in 0..3000 {
         let mut damaged = bytes.clone();

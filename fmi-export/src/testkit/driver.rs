@@ -1,109 +1,20 @@
-//! Random FMI call sequences through the C functions, checked against the FMI 2.0 Co-Simulation
-//! state table (section 4.2.4) written out here independently of the export crate.
+//! The driver of the random call sequences: one instance, its FMU states, and what the test
+//! expects of each call, from the state table written out in [`super::state_table`].
 //!
-//! Shared by the plant's and the controller's `robust_calls` tests (included with `#[path]`).
 //! Each call is either *legal* (right state, arguments a correct importer would pass: the
 //! expected status is fmi2OK, or fmi2Discard for a step) or *illegal* (wrong state, unknown value
 //! reference, NULL array, implausible length, NaN, wrong time, foreign or damaged FMU state: the
 //! expected status is fmi2Error with a fresh fmi2Error log message, and nothing changes).
 
-// Test support: failing loudly is what a test helper should do.
-#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use fmi_export::abi::*;
-use fmi_export::exports as x;
-use fmi_export::state_machine::Call;
-use fmi_export::{BaseType, Causality, Kind, Model, Variability, Variable};
-use std::ffi::CString;
+use super::rng::Rng;
+use super::run::instantiate;
+use super::state_table::{S, Shadow, allowed};
+use super::table::{Table, good_real};
+use crate::abi::*;
+use crate::exports as x;
+use crate::state_machine::Call;
+use crate::{BaseType, Causality, Kind, Model, Variable};
 use std::marker::PhantomData;
-
-pub mod state;
-pub mod threads;
-
-/// A small deterministic generator (SplitMix64): a failing seed reproduces exactly.
-#[derive(Clone)]
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-
-    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> Option<&'a T> {
-        (!items.is_empty()).then(|| &items[self.below(items.len())])
-    }
-}
-
-/// The FMI 2.0 Co-Simulation states a correct importer can observe.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum S {
-    Instantiated,
-    Init,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
-
-/// Which functions the standard allows in which state (FMI 2.0, table in section 4.2.4).
-fn allowed(s: S, call: Call) -> bool {
-    use S::*;
-    match call {
-        Call::SetDebugLogging | Call::Reset | Call::FmuState => true,
-        Call::SetupExperiment | Call::EnterInitializationMode => s == Instantiated,
-        Call::ExitInitializationMode => s == Init,
-        Call::Terminate => matches!(s, StepComplete | StepFailed),
-        Call::Get | Call::GetDirectionalDerivative => s != Instantiated,
-        Call::Set | Call::SetRealInputDerivatives => {
-            matches!(s, Instantiated | Init | StepComplete)
-        }
-        Call::GetRealOutputDerivatives => {
-            matches!(s, StepComplete | StepFailed | Terminated | Error)
-        }
-        Call::DoStep => s == StepComplete,
-        Call::CancelStep => false,
-        Call::GetStatus => matches!(s, StepComplete | StepFailed | Terminated),
-    }
-}
-
-/// What the test knows about the instance: its state, its time, and parameters set to values
-/// that initialization must refuse.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Shadow {
-    pub state: S,
-    pub time: f64,
-    pub poisoned: Vec<u32>,
-}
-
-impl Shadow {
-    fn new() -> Self {
-        Shadow {
-            state: S::Instantiated,
-            time: 0.0,
-            poisoned: Vec::new(),
-        }
-    }
-}
 
 /// A parameter value initialization must refuse (e.g. a negative mass), per FMU.
 #[derive(Debug, Clone, Copy)]
@@ -124,110 +35,6 @@ pub struct Tally {
     pub error_states: u64,
 }
 
-/// The variables of `M`, sorted by what a caller may do with them.
-struct Table {
-    all: Vec<&'static Variable>,
-    /// Settable before initialization ends: parameters (fixed or tunable) and inputs.
-    initial: Vec<&'static Variable>,
-    /// Settable while stepping: inputs and tunable parameters.
-    running: Vec<&'static Variable>,
-    /// Never settable: outputs, locals, calculated parameters, constants.
-    never: Vec<&'static Variable>,
-    outputs: Vec<u32>,
-    inputs: Vec<u32>,
-}
-
-impl Table {
-    fn of<M: Model>() -> Self {
-        let all: Vec<_> = M::VARIABLES.iter().collect();
-        let is_param = |v: &Variable| {
-            v.causality == Causality::Parameter
-                && matches!(v.variability, Variability::Fixed | Variability::Tunable)
-        };
-        let initial = all
-            .iter()
-            .copied()
-            .filter(|v| is_param(v) || v.causality == Causality::Input)
-            .collect();
-        let running = all
-            .iter()
-            .copied()
-            .filter(|v| {
-                v.causality == Causality::Input
-                    || (is_param(v) && v.variability == Variability::Tunable)
-            })
-            .collect();
-        let never = all
-            .iter()
-            .copied()
-            .filter(|v| !is_param(v) && v.causality != Causality::Input)
-            .collect();
-        let real_vrs = |c: Causality| {
-            all.iter()
-                .filter(|v| v.causality == c && v.kind.base_type() == BaseType::Real)
-                .map(|v| v.vr)
-                .collect()
-        };
-        Table {
-            outputs: real_vrs(Causality::Output),
-            inputs: real_vrs(Causality::Input),
-            all,
-            initial,
-            running,
-            never,
-        }
-    }
-
-    fn vrs(&self, base: BaseType) -> Vec<u32> {
-        let mut vrs: Vec<u32> = self
-            .all
-            .iter()
-            .filter(|v| v.kind.base_type() == base)
-            .map(|v| v.vr)
-            .collect();
-        vrs.dedup();
-        vrs
-    }
-
-    /// A value reference no variable of `base` has.
-    fn unknown_vr(&self, base: BaseType, rng: &mut Rng) -> u32 {
-        let used = self.vrs(base);
-        loop {
-            let vr = match rng.below(3) {
-                0 => u32::MAX - rng.below(4) as u32,
-                1 => 1_000_000 + rng.below(1000) as u32,
-                _ => rng.below(64) as u32,
-            };
-            if !used.contains(&vr) {
-                return vr;
-            }
-        }
-    }
-}
-
-/// A value a correct importer might set: near the start value, inside the declared range.
-fn good_real(v: &Variable, rng: &mut Rng) -> f64 {
-    let Kind::Real {
-        min, max, start, ..
-    } = v.kind
-    else {
-        return 0.0;
-    };
-    let start = start.unwrap_or(0.0);
-    let raw = if v.causality == Causality::Input {
-        let scale = if start != 0.0 { start.abs() } else { 1.0 };
-        start + scale * (2.0 * rng.unit() - 1.0) * 0.5
-    } else if start.is_finite() {
-        start * (0.8 + 0.45 * rng.unit())
-    } else {
-        start
-    };
-    raw.clamp(
-        min.unwrap_or(f64::NEG_INFINITY),
-        max.unwrap_or(f64::INFINITY),
-    )
-}
-
 /// The driver: one instance of `M`, its FMU states, and what the test expects of both.
 pub struct Driver<M: Model> {
     c: fmi2Component,
@@ -242,37 +49,6 @@ pub struct Driver<M: Model> {
     rng: Rng,
     trace: Vec<String>,
     _model: PhantomData<M>,
-}
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    }
-}
-
-/// A new instance of `M` as an importer makes one, without a logger (messages are kept).
-pub fn instantiate<M: Model>(name: &str) -> fmi2Component {
-    let name = CString::new(name).unwrap();
-    let guid = CString::new(fmi_export::guid::<M>()).unwrap();
-    let callbacks = callbacks();
-    // SAFETY: valid NUL-terminated strings and a valid callback struct.
-    let c = unsafe {
-        x::instantiate::<M>(
-            name.as_ptr(),
-            fmi2Type::CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null(), "fmi2Instantiate returned NULL");
-    c
 }
 
 const OK: fmi2Status = fmi2Status::OK;
@@ -1088,108 +864,4 @@ fn damage(bytes: &[u8], foreign: &[Vec<u8>], rng: &mut Rng) -> Vec<u8> {
         out.push(0);
     }
     out
-}
-
-/// A fixed legal run (initialize, then steps with a pattern of input values), returning the
-/// bits of every Real output after each step: the fingerprint of "behaves as a new instance".
-pub fn reference_run<M: Model>(c: fmi2Component, steps: usize) -> Vec<u64> {
-    let table = Table::of::<M>();
-    let ok = |status: fmi2Status, what: &str| assert_eq!(status, OK, "{what}");
-    let mut bits = Vec::new();
-    // SAFETY: `c` is a live component in the Instantiated state; arrays match their lengths.
-    unsafe {
-        ok(x::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), "setup");
-        ok(x::simple::<M>(c, Call::EnterInitializationMode), "enter");
-        ok(x::simple::<M>(c, Call::ExitInitializationMode), "exit");
-        for n in 0..steps {
-            for (k, vr) in table.inputs.iter().enumerate() {
-                let value = 0.01 * ((n * 7 + k * 3) % 11) as f64 - 0.05;
-                ok(x::set_real::<M>(c, vr, 1, &value), "input");
-            }
-            ok(x::do_step::<M>(c, n as f64 * 1e-3, 1e-3, 0), "step");
-            let mut out = vec![0.0; table.outputs.len()];
-            ok(
-                x::get_real::<M>(c, table.outputs.as_ptr(), out.len(), out.as_mut_ptr()),
-                "get",
-            );
-            bits.extend(out.iter().map(|v| v.to_bits()));
-        }
-    }
-    bits
-}
-
-/// A state of another model (its GUID differs), in the format our FMUs write.
-pub fn foreign_states() -> Vec<Vec<u8>> {
-    let guid = "{00000000-0000-0000-0000-000000000000}";
-    vec![fmi_export::snapshot::encode(guid, &(1.0f64, 2u32)).unwrap()]
-}
-
-/// A serialized state of `M` after a short run, for the other FMU to refuse as foreign.
-pub fn serialized_state<M: Model>() -> Vec<u8> {
-    let c = instantiate::<M>("foreign");
-    reference_run::<M>(c, 3);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let mut size = 0usize;
-    // SAFETY: live component and valid out-pointers.
-    let bytes = unsafe {
-        assert_eq!(x::get_fmu_state::<M>(c, &mut state), OK);
-        assert_eq!(x::serialized_fmu_state_size::<M>(c, state, &mut size), OK);
-        let mut bytes = vec![0 as fmi2Byte; size];
-        assert_eq!(
-            x::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        x::free_instance::<M>(c);
-        bytes
-    };
-    bytes.into_iter().map(|b| b as u8).collect()
-}
-
-/// Steps of the run that tells a reset instance from a used one.
-const REFERENCE_STEPS: usize = 10;
-
-/// Drives `calls` random calls per seed; every `reset_every` calls, and at the end, resets the
-/// instance and checks that it then behaves bit for bit as a new one.
-pub fn fuzz<M: Model>(
-    seeds: std::ops::Range<u64>,
-    calls: u64,
-    poisons: &[Poison],
-    foreign: &[Vec<u8>],
-) -> Tally {
-    let fresh = {
-        let c = instantiate::<M>("fresh");
-        let bits = reference_run::<M>(c, REFERENCE_STEPS);
-        // SAFETY: live component, not used afterwards.
-        unsafe { x::free_instance::<M>(c) };
-        bits
-    };
-    let mut total = Tally::default();
-    for seed in seeds {
-        let mut driver = Driver::<M>::new(seed, poisons, foreign.to_vec());
-        let mut done = 0;
-        while done < calls {
-            driver.step_random();
-            done += 1;
-            if done % 5000 == 0 || done == calls {
-                driver.reset();
-                assert_eq!(
-                    reference_run::<M>(driver.component(), REFERENCE_STEPS),
-                    fresh,
-                    "seed {seed}: after fmi2Reset"
-                );
-                driver.shadow.state = S::StepComplete;
-                driver.shadow.time = (REFERENCE_STEPS - 1) as f64 * 1e-3 + 1e-3;
-            }
-        }
-        let t = &driver.tally;
-        total.calls += t.calls;
-        total.illegal += t.illegal;
-        total.steps += t.steps;
-        total.discards += t.discards;
-        total.restores += t.restores;
-        total.resets += t.resets;
-        total.error_states += t.error_states;
-        driver.free();
-    }
-    total
 }

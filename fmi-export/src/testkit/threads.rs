@@ -1,11 +1,12 @@
 //! Many instances of one FMU stepped from two threads at once must give, bit for bit, what each
 //! gives alone: no state shared between instances, no dependence on the interleaving.
 
-use super::{Rng, instantiate};
-use fmi_export::abi::*;
-use fmi_export::exports as x;
-use fmi_export::state_machine::Call;
-use fmi_export::{Causality, Kind, Model, Variability};
+use super::rng::Rng;
+use super::run::instantiate;
+use crate::abi::*;
+use crate::exports as x;
+use crate::state_machine::Call;
+use crate::{Causality, Kind, Model, Variability, Variable};
 use std::marker::PhantomData;
 
 const OK: fmi2Status = fmi2Status::OK;
@@ -29,7 +30,7 @@ impl<M: Model> Run<M> {
     fn new(seed: u64) -> Self {
         let c = instantiate::<M>(&format!("instance{seed}"));
         let mut rng = Rng::new(seed);
-        let real = |v: &&fmi_export::Variable| matches!(v.kind, Kind::Real { .. });
+        let real = |v: &&Variable| matches!(v.kind, Kind::Real { .. });
         // A few fixed parameters a little off their defaults, different for each instance.
         for v in M::VARIABLES.iter().filter(real) {
             let Kind::Real {
