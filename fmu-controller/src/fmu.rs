@@ -3,7 +3,7 @@
 
 use crate::controller::{Controller, ControllerParams};
 use crate::laws::{Law, Measurements};
-use crate::lqr::design_lqr;
+use crate::lqr::{Vehicle, design_lqr};
 use crate::pid::PidMeasurement;
 use fmi_export::variables::{EnumerationType, Kind};
 use fmi_export::{
@@ -192,6 +192,9 @@ const fn calculated(v: Variable) -> Variable {
 
 const INF: f64 = f64::INFINITY;
 
+/// The default design vehicle: the plant's default car.
+const VEHICLE: Vehicle = Vehicle::DEFAULT;
+
 /// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
 /// (checked by a test), so the library and the FMU start from the same controller.
 pub const VARIABLES: &[Variable] = &[
@@ -341,14 +344,14 @@ pub const VARIABLES: &[Variable] = &[
     ),
     param(
         real("ms", vr::MS, "kg", "LQR design vehicle: sprung mass"),
-        300.0,
+        VEHICLE.ms,
         Some(0.0),
         None,
         false,
     ),
     param(
         real("mu", vr::MU, "kg", "LQR design vehicle: unsprung mass"),
-        60.0,
+        VEHICLE.mu,
         Some(0.0),
         None,
         false,
@@ -360,7 +363,7 @@ pub const VARIABLES: &[Variable] = &[
             "N/m",
             "LQR design vehicle: suspension stiffness",
         ),
-        16000.0,
+        VEHICLE.ks,
         Some(0.0),
         None,
         false,
@@ -372,21 +375,21 @@ pub const VARIABLES: &[Variable] = &[
             "N.s/m",
             "LQR design vehicle: suspension damping",
         ),
-        1000.0,
+        VEHICLE.bs,
         Some(0.0),
         None,
         false,
     ),
     param(
         real("kt", vr::KT, "N/m", "LQR design vehicle: tire stiffness"),
-        190000.0,
+        VEHICLE.kt,
         Some(0.0),
         None,
         false,
     ),
     param(
         real("bt", vr::BT, "N.s/m", "LQR design vehicle: tire damping"),
-        10.0,
+        VEHICLE.bt,
         Some(0.0),
         None,
         false,

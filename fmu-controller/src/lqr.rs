@@ -1,8 +1,8 @@
 //! LQR design of the full-state gains k1..k4 on the linear quarter car.
 //!
-//! The controller carries its own copy of the vehicle parameters, so that it can be designed for a
-//! car that differs from the plant it drives (robustness studies), and so that it needs no plant
-//! crate.
+//! The design vehicle is the plant crate's [`Vehicle`], with the same defaults; the controller
+//! carries its own value of it, so that it can be designed for a car that differs from the plant
+//! it drives (robustness studies).
 //!
 //! Design model (deviations from static equilibrium, linear plant, thesis eq. 2-15/2-16):
 //!
@@ -31,35 +31,7 @@
 use nalgebra::{Complex, Matrix3x4, Matrix4, RowVector4, SMatrix, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-/// The design vehicle: a quarter car. Defaults equal the plant's (physics.md, MathWorks set).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Vehicle {
-    /// Sprung (body) mass, kg.
-    pub ms: f64,
-    /// Unsprung (wheel) mass, kg.
-    pub mu: f64,
-    /// Suspension spring stiffness, N/m.
-    pub ks: f64,
-    /// Suspension damping, N s/m.
-    pub bs: f64,
-    /// Tire stiffness, N/m.
-    pub kt: f64,
-    /// Tire damping, N s/m.
-    pub bt: f64,
-}
-
-impl Default for Vehicle {
-    fn default() -> Self {
-        Self {
-            ms: 300.0,
-            mu: 60.0,
-            ks: 16000.0,
-            bs: 1000.0,
-            kt: 190000.0,
-            bt: 10.0,
-        }
-    }
-}
+pub use fmu_plant::model::Vehicle;
 
 /// Weights of the quadratic cost, in SI units (1/(m/s^2)^2, 1/m^2, 1/m^2, 1/N^2).
 ///

@@ -10,12 +10,8 @@ use fmu_controller::controller::{Controller, ControllerParams};
 use fmu_controller::laws::{Law, Measurements};
 use fmu_controller::lqr::{LqrWeights, Vehicle, design_lqr};
 
-const MS: f64 = 300.0;
-const MU: f64 = 60.0;
-const KS: f64 = 16000.0;
-const BS: f64 = 1000.0;
-const KT: f64 = 190000.0;
-const BT: f64 = 10.0;
+/// The default vehicle, which the default gains were designed for.
+const V: Vehicle = Vehicle::DEFAULT;
 const H_CTRL: f64 = 1e-3;
 const SUBSTEPS: usize = 10;
 const T_END_MS: usize = 50_000;
@@ -24,9 +20,9 @@ const T_END_MS: usize = 50_000;
 type State = [f64; 4];
 
 fn accelerations(x: &State, zr: f64, f: f64) -> (f64, f64) {
-    let fs = KS * (x[2] - x[0]) + BS * (x[3] - x[1]);
-    let ft = KT * (zr - x[2]) - BT * x[3];
-    ((fs + f) / MS, (-fs - f + ft) / MU)
+    let fs = V.ks * (x[2] - x[0]) + V.bs * (x[3] - x[1]);
+    let ft = V.kt * (zr - x[2]) - V.bt * x[3];
+    ((fs + f) / V.ms, (-fs - f + ft) / V.mu)
 }
 
 fn derivative(x: &State, zr: f64, f: f64) -> State {
@@ -69,7 +65,7 @@ fn simulate(params: ControllerParams) -> Run {
     let mut tire_sq = 0.0;
     for k in 0..T_END_MS {
         let zr_new = road(k);
-        x[3] += BT * (zr_new - zr) / MU;
+        x[3] += V.bt * (zr_new - zr) / V.mu;
         zr = zr_new;
         let acc_before = accelerations(&x, zr, f).0;
         let m = Measurements {
@@ -84,7 +80,7 @@ fn simulate(params: ControllerParams) -> Run {
         f = ctrl.outputs().f;
         for _ in 0..SUBSTEPS {
             peak_acc = peak_acc.max(accelerations(&x, zr, f).0.abs());
-            tire_sq += (KT * (zr - x[2]) - BT * x[3]).powi(2);
+            tire_sq += (V.kt * (zr - x[2]) - V.bt * x[3]).powi(2);
             x = rk4(&x, zr, f, H_CTRL / SUBSTEPS as f64);
         }
         ctrl.step(H_CTRL).expect("valid step");

@@ -122,10 +122,15 @@ fn per_event_step(steps: usize) -> f64 {
 /// cancels), road held at `zr`: d/dt [zs, zu, vs, vu].
 fn linear_rhs(p: &Params, x: [f64; 4], zr: f64) -> [f64; 4] {
     let [zs, zu, vs, vu] = x;
-    let fs = p.ks * (zu - zs);
-    let fd = p.bs * (vu - vs);
-    let ft = p.kt * (zr - zu) + p.bt * (0.0 - vu);
-    [vs, vu, (fs + fd) / p.ms, (-fs - fd + ft) / p.mu]
+    let fs = p.vehicle.ks * (zu - zs);
+    let fd = p.vehicle.bs * (vu - vs);
+    let ft = p.vehicle.kt * (zr - zu) + p.vehicle.bt * (0.0 - vu);
+    [
+        vs,
+        vu,
+        (fs + fd) / p.vehicle.ms,
+        (-fs - fd + ft) / p.vehicle.mu,
+    ]
 }
 
 fn rk4(p: &Params, x: [f64; 4], zr: f64, h: f64) -> [f64; 4] {
@@ -145,7 +150,7 @@ fn linear_error(h: f64) -> (f64, f64) {
     let points = (SPAN / h).round() as usize;
     let substeps = (h / FINE).round() as usize;
     // The step's tire-damper impulse: zu' jumps by bt*dz/mu.
-    let mut x = [0.0, 0.0, 0.0, p.bt * 0.1 / p.mu];
+    let mut x = [0.0, 0.0, 0.0, p.vehicle.bt * 0.1 / p.vehicle.mu];
     let mut reference = vec![x[0]];
     for _ in 0..points {
         for _ in 0..substeps {

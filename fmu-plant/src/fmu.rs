@@ -1,7 +1,7 @@
 //! The plant's face as an FMU: its variables, declared once, and the [`Model`] that serves
 //! them. The physics lives in [`crate::model`].
 
-use crate::model::{Input, Outputs, Params, Plant, RealOutput, StepError, Wrt};
+use crate::model::{Input, Outputs, Params, Plant, RealOutput, StepError, Vehicle, Wrt};
 use fmi_export::logging::Category;
 use fmi_export::variables::Kind;
 use fmi_export::{
@@ -135,20 +135,29 @@ const fn boolean(
 const ROAD: &[&str] = &["zr"];
 const ROAD_AND_FORCE: &[&str] = &["zr", "F"];
 
+/// The default car, whose values are the parameters' start values.
+const VEHICLE: Vehicle = Vehicle::DEFAULT;
+
 /// Every variable of QuarterCar.fmu; start values equal [`Params::default`] (checked by a test).
 pub const VARIABLES: &[Variable] = &[
-    parameter("ms", vr::MS, "kg", 300.0, "Sprung (body) mass, > 0"),
-    parameter("mu", vr::MU, "kg", 60.0, "Unsprung (wheel) mass, > 0"),
-    parameter("ks", vr::KS, "N/m", 16000.0, "Suspension spring stiffness"),
+    parameter("ms", vr::MS, "kg", VEHICLE.ms, "Sprung (body) mass, > 0"),
+    parameter("mu", vr::MU, "kg", VEHICLE.mu, "Unsprung (wheel) mass, > 0"),
+    parameter(
+        "ks",
+        vr::KS,
+        "N/m",
+        VEHICLE.ks,
+        "Suspension spring stiffness",
+    ),
     parameter(
         "bs",
         vr::BS,
         "N.s/m",
-        1000.0,
+        VEHICLE.bs,
         "Suspension damper coefficient",
     ),
-    parameter("kt", vr::KT, "N/m", 190000.0, "Tire stiffness, > 0"),
-    parameter("bt", vr::BT, "N.s/m", 10.0, "Tire damping"),
+    parameter("kt", vr::KT, "N/m", VEHICLE.kt, "Tire stiffness, > 0"),
+    parameter("bt", vr::BT, "N.s/m", VEHICLE.bt, "Tire damping"),
     parameter(
         "g",
         vr::G,
@@ -338,12 +347,12 @@ impl QuarterCar {
 
     fn param_mut(p: &mut Params, r: u32) -> Option<&mut f64> {
         Some(match r {
-            vr::MS => &mut p.ms,
-            vr::MU => &mut p.mu,
-            vr::KS => &mut p.ks,
-            vr::BS => &mut p.bs,
-            vr::KT => &mut p.kt,
-            vr::BT => &mut p.bt,
+            vr::MS => &mut p.vehicle.ms,
+            vr::MU => &mut p.vehicle.mu,
+            vr::KS => &mut p.vehicle.ks,
+            vr::BS => &mut p.vehicle.bs,
+            vr::KT => &mut p.vehicle.kt,
+            vr::BT => &mut p.vehicle.bt,
             vr::G => &mut p.g,
             _ => return None,
         })

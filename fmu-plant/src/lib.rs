@@ -8,3 +8,4 @@ pub mod fmu;
 pub mod model;
 
 pub use fmu::QuarterCar;
+pub use model::Vehicle;

@@ -29,7 +29,8 @@
 //!   end of the step).
 //!
 //! The API, for the FMI layer on top:
-//! - [`Params`] (+ [`Params::validate`], [`ParamError`]), [`Plant::new`] / [`Plant::new_at`];
+//! - [`Params`] (a [`Vehicle`], gravity, the two switches; + [`Params::validate`],
+//!   [`ParamError`]), [`Plant::new`] / [`Plant::new_at`];
 //! - per communication point: [`Plant::set_road`], [`Plant::set_force`],
 //!   [`Plant::set_input_derivative`] ([`Input`], orders 1 and 2), [`Plant::outputs`]
 //!   ([`Outputs`]), [`Plant::step`] / [`Plant::step_with`] ([`StepReport`], [`Event`],
@@ -47,6 +48,7 @@ pub mod outputs;
 pub mod params;
 pub mod plant;
 pub mod stepping;
+pub mod vehicle;
 
 pub use events::{Event, EventKind};
 pub use inputs::{Input, InputError};
@@ -55,3 +57,4 @@ pub use outputs::{Outputs, RealOutput, Wrt};
 pub use params::{ParamError, Params};
 pub use plant::{Plant, PlantState, StepReport};
 pub use stepping::StepError;
+pub use vehicle::Vehicle;

@@ -8,14 +8,14 @@ use fmu_plant::model::{Outputs, Params, Plant};
 
 /// Equations of motion in absolute coordinates `[zs, zu, zs', zu']`, linear force laws.
 fn rhs(p: &Params, x: [f64; 4], zr: f64, zr_dot: f64, f: f64) -> [f64; 4] {
-    let fs = p.ks * (x[1] - x[0]);
-    let fd = p.bs * (x[3] - x[2]);
-    let ft = p.kt * (zr - x[1]) + p.bt * (zr_dot - x[3]);
+    let fs = p.vehicle.ks * (x[1] - x[0]);
+    let fd = p.vehicle.bs * (x[3] - x[2]);
+    let ft = p.vehicle.kt * (zr - x[1]) + p.vehicle.bt * (zr_dot - x[3]);
     [
         x[2],
         x[3],
-        (fs + fd + f) / p.ms - p.g,
-        (-fs - fd - f + ft) / p.mu - p.g,
+        (fs + fd + f) / p.vehicle.ms - p.g,
+        (-fs - fd - f + ft) / p.vehicle.mu - p.g,
     ]
 }
 
@@ -33,8 +33,8 @@ fn rk4(p: &Params, x: [f64; 4], zr: f64, dt: f64) -> [f64; 4] {
 fn reference(p: &Params, dz: f64, t_step: f64, t_end: f64, sample: f64) -> Vec<[f64; 6]> {
     let dt = 1e-5;
     let per_sample = (sample / dt).round() as usize;
-    let zu0 = -(p.ms + p.mu) * p.g / p.kt;
-    let zs0 = zu0 - p.ms * p.g / p.ks;
+    let zu0 = -(p.vehicle.ms + p.vehicle.mu) * p.g / p.vehicle.kt;
+    let zs0 = zu0 - p.vehicle.ms * p.g / p.vehicle.ks;
     let mut x = [zs0, zu0, 0.0, 0.0];
     let mut zr = 0.0;
     let step_at = (t_step / sample).round() as usize;
@@ -43,7 +43,7 @@ fn reference(p: &Params, dz: f64, t_step: f64, t_end: f64, sample: f64) -> Vec<[
     for k in 0..=n {
         if k == step_at {
             zr += dz;
-            x[3] += p.bt * dz / p.mu;
+            x[3] += p.vehicle.bt * dz / p.vehicle.mu;
         }
         let a = rhs(p, x, zr, 0.0, 0.0);
         out.push([x[0] - zs0, x[1] - zu0, x[2], x[3], a[2], a[3]]);
@@ -172,9 +172,12 @@ fn at_rest_on_a_flat_road_nothing_moves() {
                 ] {
                     assert!(v.abs() <= 1e-12, "{p:?} zr0 = {zr0}: {o:?}");
                 }
-                let static_tire = (p.ms + p.mu) * p.g;
+                let static_tire = (p.vehicle.ms + p.vehicle.mu) * p.g;
                 assert!((o.tire_force - static_tire).abs() <= 1e-9 * (1.0 + static_tire));
-                assert!((o.spring_force - p.ms * p.g).abs() <= 1e-9 * (1.0 + p.ms * p.g));
+                assert!(
+                    (o.spring_force - p.vehicle.ms * p.g).abs()
+                        <= 1e-9 * (1.0 + p.vehicle.ms * p.g)
+                );
                 assert_eq!(o.airborne_time, 0.0_f64.max(plant.outputs().airborne_time));
             }
         }

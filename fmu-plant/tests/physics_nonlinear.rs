@@ -5,7 +5,7 @@
 // Test helpers outside #[test] functions may unwrap too: a failure is a test failure.
 #![allow(clippy::unwrap_used)]
 
-use fmu_plant::model::{EventKind, Outputs, Params, Plant};
+use fmu_plant::model::{EventKind, Outputs, Params, Plant, Vehicle};
 
 // ---------- independent reference: RK4 + bisection on the mode ----------
 
@@ -16,18 +16,22 @@ struct RefMode {
 }
 
 fn rhs(p: &Params, x: [f64; 4], zr: f64, m: RefMode) -> [f64; 4] {
-    let fs = if m.seated { p.ks * (x[1] - x[0]) } else { 0.0 };
-    let fd = p.bs * (x[3] - x[2]);
+    let fs = if m.seated {
+        p.vehicle.ks * (x[1] - x[0])
+    } else {
+        0.0
+    };
+    let fd = p.vehicle.bs * (x[3] - x[2]);
     let ft = if m.contact {
-        p.kt * (zr - x[1]) - p.bt * x[3]
+        p.vehicle.kt * (zr - x[1]) - p.vehicle.bt * x[3]
     } else {
         0.0
     };
     [
         x[2],
         x[3],
-        (fs + fd) / p.ms - p.g,
-        (-fs - fd + ft) / p.mu - p.g,
+        (fs + fd) / p.vehicle.ms - p.g,
+        (-fs - fd + ft) / p.vehicle.mu - p.g,
     ]
 }
 
@@ -43,10 +47,10 @@ fn rk4(p: &Params, x: [f64; 4], zr: f64, m: RefMode, dt: f64) -> [f64; 4] {
 /// The mode as the specification defines it (flat road, zr' = 0).
 fn mode_of(p: &Params, x: [f64; 4], zr: f64) -> RefMode {
     let gap = zr - x[1];
-    let tire = p.kt * gap - p.bt * x[3];
+    let tire = p.vehicle.kt * gap - p.vehicle.bt * x[3];
     RefMode {
         contact: gap > 0.0 && tire > 0.0,
-        seated: p.ks * (x[1] - x[0]) >= 0.0,
+        seated: p.vehicle.ks * (x[1] - x[0]) >= 0.0,
     }
 }
 
@@ -70,11 +74,11 @@ struct RefRun {
 /// (0.00012 rad of the fastest mode: truncation ~1e-16).
 fn reference(p: &Params, zr_before: f64, dz: f64, duration: f64, sample: f64) -> RefRun {
     let dt = 2e-6;
-    let zu = zr_before - (p.ms + p.mu) * p.g / p.kt;
-    let mut x = [zu - p.ms * p.g / p.ks, zu, 0.0, 0.0];
+    let zu = zr_before - (p.vehicle.ms + p.vehicle.mu) * p.g / p.vehicle.kt;
+    let mut x = [zu - p.vehicle.ms * p.g / p.vehicle.ks, zu, 0.0, 0.0];
     let zr = zr_before + dz;
     if dz > 0.0 {
-        x[3] += p.bt * dz / p.mu;
+        x[3] += p.vehicle.bt * dz / p.vehicle.mu;
     }
     let mut m = mode_of(p, x, zr);
     let mut events = Vec::new();
@@ -187,8 +191,8 @@ fn compare_window_for(
     dz: f64,
 ) {
     let r = reference(p, zr_before, dz, duration, h);
-    let zu0 = -(p.ms + p.mu) * p.g / p.kt;
-    let eq = [zu0 - p.ms * p.g / p.ks, zu0, 0.0, 0.0];
+    let zu0 = -(p.vehicle.ms + p.vehicle.mu) * p.g / p.vehicle.kt;
+    let eq = [zu0 - p.vehicle.ms * p.g / p.vehicle.ks, zu0, 0.0, 0.0];
     let k0 = (t0 / h).round() as usize;
     for c in 0..4 {
         let scale = r
@@ -287,7 +291,10 @@ fn nonlinear_tire_force_never_pulls() {
     for p in [
         Params::default(),
         Params {
-            bt: 500.0,
+            vehicle: Vehicle {
+                bt: 500.0,
+                ..Vehicle::DEFAULT
+            },
             ..Params::default()
         },
     ] {
@@ -295,7 +302,7 @@ fn nonlinear_tire_force_never_pulls() {
         for o in &run.outputs {
             assert!(o.tire_force >= 0.0, "{o:?}");
             assert!(o.spring_force >= 0.0, "{o:?}");
-            let gap = (p.ms + p.mu) * p.g / p.kt - o.tire_deflection;
+            let gap = (p.vehicle.ms + p.vehicle.mu) * p.g / p.vehicle.kt - o.tire_deflection;
             if o.in_contact {
                 assert!(gap > 0.0 && o.tire_force_raw > 0.0, "{o:?}");
                 assert_eq!(o.tire_force, o.tire_force_raw);
@@ -310,7 +317,10 @@ fn nonlinear_tire_force_never_pulls() {
 #[test]
 fn without_tire_damping_small_steps_are_linear_exactly() {
     let nonlinear = Params {
-        bt: 0.0,
+        vehicle: Vehicle {
+            bt: 0.0,
+            ..Vehicle::DEFAULT
+        },
         ..Params::default()
     };
     let linear = Params {
@@ -341,7 +351,7 @@ fn with_tire_damping_the_only_difference_is_the_refused_pull() {
     // Linearity: the difference is the free response to the refused impulse -bt*0.01/mu,
     // integrated here by RK4 in deviation coordinates (zero road, no gravity needed).
     let p = Params { g: 0.0, ..linear };
-    let mut d = [0.0, 0.0, 0.0, -p.bt * 0.01 / p.mu];
+    let mut d = [0.0, 0.0, 0.0, -p.vehicle.bt * 0.01 / p.vehicle.mu];
     let sub = 100;
     let mut max_ref: f64 = 0.0;
     let mut max_err: f64 = 0.0;
@@ -377,16 +387,16 @@ fn with_tire_damping_the_only_difference_is_the_refused_pull() {
 
 /// Mechanical energy with the clipped laws' potentials, absolute heights.
 fn energy(p: &Params, o: &Outputs, zr: f64) -> f64 {
-    let zu0 = -(p.ms + p.mu) * p.g / p.kt;
-    let zs0 = zu0 - p.ms * p.g / p.ks;
+    let zu0 = -(p.vehicle.ms + p.vehicle.mu) * p.g / p.vehicle.kt;
+    let zs0 = zu0 - p.vehicle.ms * p.g / p.vehicle.ks;
     let (zs, zu) = (o.zs + zs0, o.zu + zu0);
     let spring = (zu - zs).max(0.0);
     let tire = (zr - zu).max(0.0);
-    0.5 * p.ms * o.zs_dot * o.zs_dot
-        + 0.5 * p.mu * o.zu_dot * o.zu_dot
-        + 0.5 * p.ks * spring * spring
-        + 0.5 * p.kt * tire * tire
-        + p.g * (p.ms * zs + p.mu * zu)
+    0.5 * p.vehicle.ms * o.zs_dot * o.zs_dot
+        + 0.5 * p.vehicle.mu * o.zu_dot * o.zu_dot
+        + 0.5 * p.vehicle.ks * spring * spring
+        + 0.5 * p.vehicle.kt * tire * tire
+        + p.g * (p.vehicle.ms * zs + p.vehicle.mu * zu)
 }
 
 /// Energy of the static equilibrium on a road at `zr`: at rest, both masses displaced by `zr`
@@ -404,8 +414,11 @@ fn rest_energy(p: &Params, zr: f64) -> f64 {
 #[test]
 fn without_damping_energy_is_conserved_across_lift_offs() {
     let p = Params {
-        bs: 0.0,
-        bt: 0.0,
+        vehicle: Vehicle {
+            bs: 0.0,
+            bt: 0.0,
+            ..Vehicle::DEFAULT
+        },
         ..Params::default()
     };
     let h = 1e-3;
@@ -552,7 +565,7 @@ fn a_brief_hop_inside_one_long_step_is_found() {
     let p = Params::default();
     let h_fine = 1e-5;
     let probe = thesis_run(&Params::linear(), h_fine, 0.01, 0.0, 1e9, 0.2);
-    let static_load = (p.ms + p.mu) * p.g;
+    let static_load = (p.vehicle.ms + p.vehicle.mu) * p.g;
     let min_raw = probe
         .outputs
         .iter()

@@ -72,7 +72,7 @@ fn a_serde_round_trip_continues_bit_identically() {
 fn deserialising_bad_parameters_fails() {
     let plant = Plant::new(Params::default(), 0.0).unwrap();
     let mut state: PlantState = plant.state().clone();
-    state.params.mu = -1.0;
+    state.params.vehicle.mu = -1.0;
     let bytes = postcard::to_allocvec(&state).unwrap();
     assert!(postcard::from_bytes::<Plant>(&bytes).is_err());
     assert!(matches!(
@@ -91,12 +91,12 @@ type Setter = fn(&mut Params, f64);
 #[test]
 fn bad_parameters_are_named() {
     let cases: [(&str, Setter); 7] = [
-        ("ms", |p, v| p.ms = v),
-        ("mu", |p, v| p.mu = v),
-        ("kt", |p, v| p.kt = v),
-        ("ks", |p, v| p.ks = v),
-        ("bs", |p, v| p.bs = v),
-        ("bt", |p, v| p.bt = v),
+        ("ms", |p, v| p.vehicle.ms = v),
+        ("mu", |p, v| p.vehicle.mu = v),
+        ("kt", |p, v| p.vehicle.kt = v),
+        ("ks", |p, v| p.vehicle.ks = v),
+        ("bs", |p, v| p.vehicle.bs = v),
+        ("bt", |p, v| p.vehicle.bt = v),
         ("g", |p, v| p.g = v),
     ];
     for (name, set) in cases {
@@ -202,16 +202,20 @@ fn partials_match_the_physics_and_finite_differences() {
         }
         let c = if contact { 1.0 } else { 0.0 };
         let expect = [
-            (RealOutput::ZsDdot, Wrt::Force, 1.0 / p.ms),
-            (RealOutput::ZuDdot, Wrt::Force, -1.0 / p.mu),
+            (RealOutput::ZsDdot, Wrt::Force, 1.0 / p.vehicle.ms),
+            (RealOutput::ZuDdot, Wrt::Force, -1.0 / p.vehicle.mu),
             (RealOutput::ZsDdot, Wrt::Road, 0.0),
-            (RealOutput::ZuDdot, Wrt::Road, c * p.kt / p.mu),
-            (RealOutput::TireForce, Wrt::Road, c * p.kt),
-            (RealOutput::TireForceRaw, Wrt::Road, p.kt),
-            (RealOutput::TireForceRaw, Wrt::ZuDot, -p.bt),
+            (
+                RealOutput::ZuDdot,
+                Wrt::Road,
+                c * p.vehicle.kt / p.vehicle.mu,
+            ),
+            (RealOutput::TireForce, Wrt::Road, c * p.vehicle.kt),
+            (RealOutput::TireForceRaw, Wrt::Road, p.vehicle.kt),
+            (RealOutput::TireForceRaw, Wrt::ZuDot, -p.vehicle.bt),
             (RealOutput::TireDeflection, Wrt::Road, -1.0),
-            (RealOutput::SpringForce, Wrt::Zs, -p.ks),
-            (RealOutput::DamperForce, Wrt::ZsDot, -p.bs),
+            (RealOutput::SpringForce, Wrt::Zs, -p.vehicle.ks),
+            (RealOutput::DamperForce, Wrt::ZsDot, -p.vehicle.bs),
             (RealOutput::Zs, Wrt::Road, 0.0),
             (RealOutput::SuspDeflection, Wrt::Zu, -1.0),
         ];
@@ -252,10 +256,15 @@ fn force(t: f64) -> (f64, f64) {
 fn rhs(p: &Params, x: [f64; 4], t: f64) -> [f64; 4] {
     let (zr, zr_dot, _) = road(t);
     let (f, _) = force(t);
-    let fs = p.ks * (x[1] - x[0]);
-    let fd = p.bs * (x[3] - x[2]);
-    let ft = p.kt * (zr - x[1]) + p.bt * (zr_dot - x[3]);
-    [x[2], x[3], (fs + fd + f) / p.ms, (-fs - fd - f + ft) / p.mu]
+    let fs = p.vehicle.ks * (x[1] - x[0]);
+    let fd = p.vehicle.bs * (x[3] - x[2]);
+    let ft = p.vehicle.kt * (zr - x[1]) + p.vehicle.bt * (zr_dot - x[3]);
+    [
+        x[2],
+        x[3],
+        (fs + fd + f) / p.vehicle.ms,
+        (-fs - fd - f + ft) / p.vehicle.mu,
+    ]
 }
 
 /// RK4 in deviation coordinates with g = 0 (the linear response does not depend on g); the

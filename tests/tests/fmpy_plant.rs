@@ -121,11 +121,11 @@ fn fmpy_sees_bad_values_refused_by_name_and_exact_directional_derivatives() {
             "{key}: {got} vs {want}"
         );
     };
-    close("dzs_ddot/dF", 1.0 / p.ms);
-    close("dzu_ddot/dF", -1.0 / p.mu);
-    close("dzu_ddot/dzr", p.kt / p.mu);
+    close("dzs_ddot/dF", 1.0 / p.vehicle.ms);
+    close("dzu_ddot/dF", -1.0 / p.vehicle.mu);
+    close("dzu_ddot/dzr", p.vehicle.kt / p.vehicle.mu);
     close("dzs_ddot/dzr", 0.0);
-    close("dtire_force/dzr", p.kt);
+    close("dtire_force/dzr", p.vehicle.kt);
     close("dtire_force/dF", 0.0);
     close("dzs/dzr", 0.0);
 }

@@ -32,18 +32,18 @@ impl Switch {
             Switch::Gap => {
                 c[Aug::ZR] = 1.0;
                 c[Aug::ZU] = -1.0;
-                c[Aug::ONE] = static_tire_force(p) / p.kt;
+                c[Aug::ONE] = static_tire_force(p) / p.vehicle.kt;
             }
             Switch::TireLaw => {
-                c[Aug::ZR] = p.kt;
-                c[Aug::ZU] = -p.kt;
-                c[Aug::ZR1] = p.bt;
-                c[Aug::VU] = -p.bt;
+                c[Aug::ZR] = p.vehicle.kt;
+                c[Aug::ZU] = -p.vehicle.kt;
+                c[Aug::ZR1] = p.vehicle.bt;
+                c[Aug::VU] = -p.vehicle.bt;
                 c[Aug::ONE] = static_tire_force(p);
             }
             Switch::SpringLaw => {
-                c[Aug::ZU] = p.ks;
-                c[Aug::ZS] = -p.ks;
+                c[Aug::ZU] = p.vehicle.ks;
+                c[Aug::ZS] = -p.vehicle.ks;
                 c[Aug::ONE] = static_spring_force(p);
             }
         }
@@ -54,7 +54,7 @@ impl Switch {
     pub fn watched(self, p: &Params) -> bool {
         match self {
             Switch::Gap | Switch::TireLaw => p.tire_liftoff,
-            Switch::SpringLaw => p.spring_lift && p.ks > 0.0,
+            Switch::SpringLaw => p.spring_lift && p.vehicle.ks > 0.0,
         }
     }
 }

@@ -14,6 +14,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::params::Params;
+use super::vehicle::Vehicle;
 
 /// Size of the augmented vector.
 pub const N_AUG: usize = 11;
@@ -98,37 +99,49 @@ impl Mode {
 
 /// Static spring load `ks*s0 = ms*g` (0 without a spring, which then carries nothing).
 pub fn static_spring_force(p: &Params) -> f64 {
-    if p.ks > 0.0 { p.ms * p.g } else { 0.0 }
+    if p.vehicle.ks > 0.0 {
+        p.vehicle.ms * p.g
+    } else {
+        0.0
+    }
 }
 
 /// Static tire load `kt*gap0 = (ms + mu)*g`.
 pub fn static_tire_force(p: &Params) -> f64 {
-    (p.ms + p.mu) * p.g
+    (p.vehicle.ms + p.vehicle.mu) * p.g
 }
 
 /// `y' = M y` in `mode`: the equations of motion plus the inputs' polynomial dynamics.
 pub fn system_matrix(p: &Params, mode: Mode) -> AugMatrix {
-    let sk = if mode.seated { p.ks } else { 0.0 };
-    let ck = if mode.contact { p.kt } else { 0.0 };
-    let cb = if mode.contact { p.bt } else { 0.0 };
+    let Vehicle {
+        ms,
+        mu,
+        ks,
+        bs,
+        kt,
+        bt,
+    } = p.vehicle;
+    let sk = if mode.seated { ks } else { 0.0 };
+    let ck = if mode.contact { kt } else { 0.0 };
+    let cb = if mode.contact { bt } else { 0.0 };
     let mut m = AugMatrix::zeros();
     m[(Aug::ZS, Aug::VS)] = 1.0;
     m[(Aug::ZU, Aug::VU)] = 1.0;
     // ms*zs'' = Fs + Fd + F - ms*g
-    m[(Aug::VS, Aug::ZS)] = -sk / p.ms;
-    m[(Aug::VS, Aug::ZU)] = sk / p.ms;
-    m[(Aug::VS, Aug::VS)] = -p.bs / p.ms;
-    m[(Aug::VS, Aug::VU)] = p.bs / p.ms;
-    m[(Aug::VS, Aug::F)] = 1.0 / p.ms;
+    m[(Aug::VS, Aug::ZS)] = -sk / ms;
+    m[(Aug::VS, Aug::ZU)] = sk / ms;
+    m[(Aug::VS, Aug::VS)] = -bs / ms;
+    m[(Aug::VS, Aug::VU)] = bs / ms;
+    m[(Aug::VS, Aug::F)] = 1.0 / ms;
     m[(Aug::VS, Aug::ONE)] = body_static_acceleration(p, mode);
     // mu*zu'' = -Fs - Fd - F + Ft - mu*g
-    m[(Aug::VU, Aug::ZS)] = sk / p.mu;
-    m[(Aug::VU, Aug::ZU)] = -(sk + ck) / p.mu;
-    m[(Aug::VU, Aug::VS)] = p.bs / p.mu;
-    m[(Aug::VU, Aug::VU)] = -(p.bs + cb) / p.mu;
-    m[(Aug::VU, Aug::ZR)] = ck / p.mu;
-    m[(Aug::VU, Aug::ZR1)] = cb / p.mu;
-    m[(Aug::VU, Aug::F)] = -1.0 / p.mu;
+    m[(Aug::VU, Aug::ZS)] = sk / mu;
+    m[(Aug::VU, Aug::ZU)] = -(sk + ck) / mu;
+    m[(Aug::VU, Aug::VS)] = bs / mu;
+    m[(Aug::VU, Aug::VU)] = -(bs + cb) / mu;
+    m[(Aug::VU, Aug::ZR)] = ck / mu;
+    m[(Aug::VU, Aug::ZR1)] = cb / mu;
+    m[(Aug::VU, Aug::F)] = -1.0 / mu;
     m[(Aug::VU, Aug::ONE)] = wheel_static_acceleration(p, mode);
     // Inputs: polynomials in local time.
     m[(Aug::ZR, Aug::ZR1)] = 1.0;
@@ -141,17 +154,21 @@ pub fn system_matrix(p: &Params, mode: Mode) -> AugMatrix {
 /// Body acceleration at the equilibrium position in `mode`: the static spring load (if the
 /// spring pushes) against gravity. Written so it is exactly 0 in the equilibrium mode.
 fn body_static_acceleration(p: &Params, mode: Mode) -> f64 {
-    if mode.seated && p.ks > 0.0 { 0.0 } else { -p.g }
+    if mode.seated && p.vehicle.ks > 0.0 {
+        0.0
+    } else {
+        -p.g
+    }
 }
 
 /// Wheel acceleration at the equilibrium position in `mode`: tire load (if in contact), minus the
 /// spring load (if seated), minus its weight. The loads are counted in masses so the
 /// equilibrium mode gives exactly 0.
 fn wheel_static_acceleration(p: &Params, mode: Mode) -> f64 {
-    let spring = mode.seated && p.ks > 0.0;
+    let spring = mode.seated && p.vehicle.ks > 0.0;
     let ms_count = f64::from(i8::from(mode.contact) - i8::from(spring));
     let mu_count = f64::from(i8::from(mode.contact) - 1);
-    p.g * (ms_count * p.ms + mu_count * p.mu) / p.mu
+    p.g * (ms_count * p.vehicle.ms + mu_count * p.vehicle.mu) / p.vehicle.mu
 }
 
 /// An upper bound of the spectral radius of the mode's 4x4 mechanical system.
@@ -161,12 +178,20 @@ fn wheel_static_acceleration(p: &Params, mode: Mode) -> f64 {
 /// `|l| <= max(c) + sqrt(max(k))`. Closed form, cannot fail, and tight for this plant (79 vs
 /// the true 59 rad/s with the defaults); it sizes the event-search sub-intervals.
 pub fn spectral_bound(p: &Params, mode: Mode) -> f64 {
-    let sk = if mode.seated { p.ks } else { 0.0 };
-    let ck = if mode.contact { p.kt } else { 0.0 };
-    let cb = if mode.contact { p.bt } else { 0.0 };
-    let cross = (p.ms * p.mu).sqrt();
-    let k_max = sym2_max_eig(sk / p.ms, -sk / cross, (sk + ck) / p.mu);
-    let c_max = sym2_max_eig(p.bs / p.ms, -p.bs / cross, (p.bs + cb) / p.mu);
+    let Vehicle {
+        ms,
+        mu,
+        ks,
+        bs,
+        kt,
+        bt,
+    } = p.vehicle;
+    let sk = if mode.seated { ks } else { 0.0 };
+    let ck = if mode.contact { kt } else { 0.0 };
+    let cb = if mode.contact { bt } else { 0.0 };
+    let cross = (ms * mu).sqrt();
+    let k_max = sym2_max_eig(sk / ms, -sk / cross, (sk + ck) / mu);
+    let c_max = sym2_max_eig(bs / ms, -bs / cross, (bs + cb) / mu);
     c_max.max(0.0) + k_max.max(0.0).sqrt()
 }
 

@@ -191,7 +191,7 @@ fn output_row(
         RealOutput::TireForceRaw => tire_law,
         RealOutput::SpringForce if mode.seated => spring_law,
         RealOutput::SpringForceRaw => spring_law,
-        RealOutput::DamperForce => (unit(Aug::VU) - unit(Aug::VS)) * p.bs,
+        RealOutput::DamperForce => (unit(Aug::VU) - unit(Aug::VS)) * p.vehicle.bs,
         RealOutput::TireForce | RealOutput::SpringForce | RealOutput::AirborneTime => {
             AugRow::zeros()
         }

@@ -3,24 +3,16 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Parameters of the 2-DOF quarter car (SI units), defaults from `physics.md`: the MathWorks
-/// "Active Suspension Control Design" corner, the closest public set to the thesis's sedan.
+use super::vehicle::Vehicle;
+
+/// Parameters of the plant (SI units): the car, gravity, and which contacts can open; defaults
+/// from `physics.md` ([`Vehicle::DEFAULT`]).
 ///
 /// With both switches off the plant is the linear model of the thesis (eq. 2-11/2-12).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Params {
-    /// Sprung (body) mass, kg.
-    pub ms: f64,
-    /// Unsprung (wheel) mass, kg.
-    pub mu: f64,
-    /// Suspension spring stiffness, N/m.
-    pub ks: f64,
-    /// Suspension damper coefficient, N s/m.
-    pub bs: f64,
-    /// Tire stiffness, N/m.
-    pub kt: f64,
-    /// Tire damping, N s/m.
-    pub bt: f64,
+    /// Masses, stiffnesses and damping.
+    pub vehicle: Vehicle,
     /// Gravitational acceleration, m/s^2 (0 allowed).
     pub g: f64,
     /// The road can only push: the wheel leaves the road when the tire force would pull.
@@ -32,12 +24,7 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Self {
-            ms: 300.0,
-            mu: 60.0,
-            ks: 16_000.0,
-            bs: 1_000.0,
-            kt: 190_000.0,
-            bt: 10.0,
+            vehicle: Vehicle::DEFAULT,
             g: 9.81,
             tire_liftoff: true,
             spring_lift: true,
@@ -98,17 +85,13 @@ impl Params {
 
     /// Checks every parameter; the first bad one is reported by name.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, value) in [("ms", self.ms), ("mu", self.mu), ("kt", self.kt)] {
+        let v = &self.vehicle;
+        for (name, value) in [("ms", v.ms), ("mu", v.mu), ("kt", v.kt)] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(ParamError::NotPositive { name, value });
             }
         }
-        for (name, value) in [
-            ("ks", self.ks),
-            ("bs", self.bs),
-            ("bt", self.bt),
-            ("g", self.g),
-        ] {
+        for (name, value) in [("ks", v.ks), ("bs", v.bs), ("bt", v.bt), ("g", self.g)] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ParamError::Negative { name, value });
             }
@@ -119,9 +102,10 @@ impl Params {
     /// Static equilibrium `(zs0, zu0)` on a road at height `zr0`: the tire carries both masses,
     /// the spring carries the body.
     pub fn equilibrium(&self, zr0: f64) -> (f64, f64) {
-        let zu0 = zr0 - (self.ms + self.mu) * self.g / self.kt;
-        let zs0 = if self.ks > 0.0 {
-            zu0 - self.ms * self.g / self.ks
+        let Vehicle { ms, mu, ks, kt, .. } = self.vehicle;
+        let zu0 = zr0 - (ms + mu) * self.g / kt;
+        let zs0 = if ks > 0.0 {
+            zu0 - ms * self.g / ks
         } else {
             // Without a spring the body cannot be held up: it rests on the seat (zs = zu).
             zu0

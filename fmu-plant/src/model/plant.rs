@@ -200,12 +200,12 @@ impl Plant {
         }
         let r_old = self.state.road.value;
         let push = if p.tire_liftoff {
-            let wheel = self.state.x[Aug::ZU] - static_tire_force(p) / p.kt;
+            let wheel = self.state.x[Aug::ZU] - static_tire_force(p) / p.vehicle.kt;
             (r_new - r_old.max(wheel)).max(0.0)
         } else {
             r_new - r_old
         };
-        self.state.x[Aug::VU] += p.bt * push / p.mu;
+        self.state.x[Aug::VU] += p.vehicle.bt * push / p.vehicle.mu;
         self.state.road = InputPoly::constant(r_new);
         self.refresh_mode(&mut |_| {});
         Ok(())
