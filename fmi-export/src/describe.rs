@@ -4,7 +4,7 @@ use crate::guid::guid;
 use crate::logging::Category;
 use crate::model::Model;
 use crate::units;
-use crate::variables::{Causality, EnumerationType, Initial, Kind, Variable};
+use crate::variables::{Causality, Enumeration, EnumerationType, Initial, Kind, Real, Variable};
 use modeldesc::{
     BooleanAttributes, CoSimulation, EnumerationAttributes, IntegerAttributes, Item,
     ModelDescription, ModelStructure, RealAttributes, ScalarVariable, SimpleType, SimpleTypeKind,
@@ -75,10 +75,12 @@ fn non_empty(text: &str) -> Option<String> {
 }
 
 /// One UnitDefinitions entry per unit in use, in order of first use.
-fn unit_definitions(variables: &[Variable]) -> Result<Option<Vec<modeldesc::Unit>>, DescribeError> {
+fn unit_definitions<M>(
+    variables: &[Variable<M>],
+) -> Result<Option<Vec<modeldesc::Unit>>, DescribeError> {
     let mut defined: Vec<modeldesc::Unit> = Vec::new();
     for v in variables {
-        let Kind::Real { unit, .. } = v.kind else {
+        let Kind::Real(Real { unit, .. }, _) = v.kind else {
             continue;
         };
         if unit.is_empty() || defined.iter().any(|d| d.name == unit) {
@@ -95,10 +97,10 @@ fn unit_definitions(variables: &[Variable]) -> Result<Option<Vec<modeldesc::Unit
 }
 
 /// The enumeration types the variables use, each once.
-fn enumerations(variables: &[Variable]) -> Vec<&'static EnumerationType> {
+fn enumerations<M>(variables: &[Variable<M>]) -> Vec<&'static EnumerationType> {
     let mut types: Vec<&'static EnumerationType> = Vec::new();
     for v in variables {
-        if let Kind::Enumeration { declared_type, .. } = v.kind
+        if let Kind::Enumeration(Enumeration { declared_type, .. }, _) = v.kind
             && !types.iter().any(|t| t.name == declared_type.name)
         {
             types.push(declared_type);
@@ -107,27 +109,29 @@ fn enumerations(variables: &[Variable]) -> Vec<&'static EnumerationType> {
     types
 }
 
+/// The type with its items in the order of their values, whatever order they are declared in.
 fn simple_type(t: &EnumerationType) -> SimpleType {
+    let mut items: Vec<Item> = t
+        .items
+        .iter()
+        .map(|item| Item {
+            name: item.name.to_owned(),
+            value: item.value,
+            description: non_empty(item.description),
+        })
+        .collect();
+    items.sort_by_key(|item| item.value);
     SimpleType {
         name: t.name.to_owned(),
         description: non_empty(t.description),
         kind: SimpleTypeKind::Enumeration(modeldesc::EnumerationType {
             quantity: None,
-            items: t
-                .items
-                .iter()
-                .zip(1..)
-                .map(|((name, description), value)| Item {
-                    name: (*name).to_owned(),
-                    value,
-                    description: non_empty(description),
-                })
-                .collect(),
+            items,
         }),
     }
 }
 
-fn scalar_variable(v: &Variable) -> ScalarVariable {
+fn scalar_variable<M>(v: &Variable<M>) -> ScalarVariable {
     ScalarVariable {
         name: v.name.to_owned(),
         value_reference: v.vr,
@@ -140,42 +144,33 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     }
 }
 
-fn variable_kind(v: &Variable) -> VariableKind {
+fn variable_kind<M>(v: &Variable<M>) -> VariableKind {
     match v.kind {
-        Kind::Real {
-            unit,
-            min,
-            max,
-            nominal,
-            start,
-        } => VariableKind::Real(RealAttributes {
-            unit: non_empty(unit),
-            min,
-            max,
-            nominal,
-            start,
+        Kind::Real(real, _) => VariableKind::Real(RealAttributes {
+            unit: non_empty(real.unit),
+            min: real.min,
+            max: real.max,
+            nominal: real.nominal,
+            start: real.start,
             ..RealAttributes::default()
         }),
-        Kind::Integer { min, max, start } => VariableKind::Integer(IntegerAttributes {
-            min,
-            max,
-            start,
+        Kind::Integer(integer, _) => VariableKind::Integer(IntegerAttributes {
+            min: integer.min,
+            max: integer.max,
+            start: integer.start,
             ..IntegerAttributes::default()
         }),
-        Kind::Boolean { start } => VariableKind::Boolean(BooleanAttributes {
-            start,
+        Kind::Boolean(boolean, _) => VariableKind::Boolean(BooleanAttributes {
+            start: boolean.start,
             ..BooleanAttributes::default()
         }),
-        Kind::Enumeration {
-            declared_type,
-            start,
-        } => VariableKind::Enumeration(EnumerationAttributes {
-            declared_type: declared_type.name.to_owned(),
-            start,
+        Kind::Enumeration(enumeration, _) => VariableKind::Enumeration(EnumerationAttributes {
+            declared_type: enumeration.declared_type.name.to_owned(),
+            start: enumeration.start,
             ..EnumerationAttributes::default()
         }),
-        Kind::String { start } => VariableKind::String(StringAttributes {
-            start: start.map(str::to_owned),
+        Kind::String(text, _) => VariableKind::String(StringAttributes {
+            start: text.start.map(str::to_owned),
             ..StringAttributes::default()
         }),
     }
@@ -183,8 +178,8 @@ fn variable_kind(v: &Variable) -> VariableKind {
 
 /// Outputs with their true direct feedthrough, and the initial unknowns FMI 2.0 requires of a
 /// Co-Simulation FMU: the calculated outputs and the calculated parameters.
-fn model_structure(variables: &[Variable]) -> Result<ModelStructure, DescribeError> {
-    let index_of_input = |output: &Variable, name: &str| {
+fn model_structure<M>(variables: &[Variable<M>]) -> Result<ModelStructure, DescribeError> {
+    let index_of_input = |output: &Variable<M>, name: &str| {
         variables
             .iter()
             .position(|v| v.name == name && v.causality == Causality::Input)
@@ -249,4 +244,43 @@ pub fn model_description_xml<M: Model>() -> Result<String, XmlError> {
         return Err(XmlError::Invalid(problems.join("\n")));
     }
     modeldesc::write(&description).map_err(|e| XmlError::Write(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::EnumerationItem;
+
+    /// Items may be declared in any order (a model may list them as it registers them); the
+    /// description lists them by value, with their values.
+    #[test]
+    fn enumeration_items_are_written_by_value() {
+        const TYPE: EnumerationType = EnumerationType {
+            name: "Law",
+            description: "",
+            items: &[
+                EnumerationItem {
+                    name: "c",
+                    value: 5,
+                    description: "",
+                },
+                EnumerationItem {
+                    name: "a",
+                    value: 1,
+                    description: "first",
+                },
+                EnumerationItem {
+                    name: "b",
+                    value: 4,
+                    description: "",
+                },
+            ],
+        };
+        let SimpleTypeKind::Enumeration(e) = simple_type(&TYPE).kind else {
+            unreachable!()
+        };
+        let items: Vec<(&str, i32)> = e.items.iter().map(|i| (i.name.as_str(), i.value)).collect();
+        assert_eq!(items, [("a", 1), ("b", 4), ("c", 5)]);
+        assert_eq!(e.items[0].description.as_deref(), Some("first"));
+    }
 }

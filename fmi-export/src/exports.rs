@@ -1192,7 +1192,7 @@ mod tests {
 
     use super::*;
     use crate::model::{Capabilities, DefaultExperiment, ModelInfo, ModelResult};
-    use crate::variables::{Causality, Kind, Variability, Variable};
+    use crate::variables::{Access, Kind, Real, Variable, table};
     use serde::{Deserialize, Serialize};
 
     /// x' = -k (x - u): exact over a step with u held; panics on request, to test the guard.
@@ -1203,32 +1203,37 @@ mod tests {
         u: f64,
         x: f64,
         panic_after: f64,
+        /// fmi2Set* calls seen whole, by `after_set`.
+        set_calls: u32,
     }
 
-    const fn real(
-        name: &'static str,
-        vr: u32,
-        causality: Causality,
-        variability: Variability,
-        start: Option<f64>,
-        depends_on: &'static [&'static str],
-    ) -> Variable {
-        Variable {
-            name,
-            vr,
-            description: "",
-            causality,
-            variability,
-            initial: None,
-            kind: Kind::Real {
-                unit: "",
-                min: None,
-                max: None,
-                nominal: None,
-                start,
-            },
-            depends_on,
-        }
+    type V = Variable<Decay>;
+    const PARAMETER: Real = Real::unit("");
+
+    const VARIABLES: [V; 5] = table(&[&[
+        V::parameter("k", "", Kind::Real(PARAMETER.start(2.0), crate::field!(k))),
+        V::parameter(
+            "x0",
+            "",
+            Kind::Real(PARAMETER.start(1.0), crate::field!(x0)),
+        ),
+        V::input("u", "", Kind::Real(PARAMETER.start(0.0), crate::field!(u))),
+        V::output(
+            "x",
+            "",
+            &[],
+            Kind::Real(Real::unit(""), Access::read(|d| Ok(d.x))),
+        ),
+        V::parameter(
+            "panic_after",
+            "",
+            Kind::Real(PARAMETER.start(1e9), crate::field!(panic_after)),
+        ),
+    ]]);
+
+    /// The value reference the table gave `name`.
+    fn vr(name: &str) -> u32 {
+        VARIABLES.iter().find(|v| v.name == name).unwrap().vr
     }
 
     impl Model for Decay {
@@ -1253,60 +1258,10 @@ mod tests {
                 tolerance: None,
             },
         };
-        const VARIABLES: &'static [Variable] = &[
-            real(
-                "k",
-                0,
-                Causality::Parameter,
-                Variability::Fixed,
-                Some(2.0),
-                &[],
-            ),
-            real(
-                "x0",
-                1,
-                Causality::Parameter,
-                Variability::Fixed,
-                Some(1.0),
-                &[],
-            ),
-            real(
-                "u",
-                2,
-                Causality::Input,
-                Variability::Continuous,
-                Some(0.0),
-                &[],
-            ),
-            real(
-                "x",
-                3,
-                Causality::Output,
-                Variability::Continuous,
-                None,
-                &[],
-            ),
-            real(
-                "panic_after",
-                4,
-                Causality::Parameter,
-                Variability::Fixed,
-                Some(1e9),
-                &[],
-            ),
-        ];
+        const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
 
-        fn get_real(&self, vr: u32) -> ModelResult<f64> {
-            Ok([self.k, self.x0, self.u, self.x, self.panic_after][vr as usize])
-        }
-        fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
-            *[
-                &mut self.k,
-                &mut self.x0,
-                &mut self.u,
-                &mut self.x,
-                &mut self.panic_after,
-            ][vr as usize] = value;
+        fn after_set(&mut self) -> ModelResult<()> {
+            self.set_calls += 1;
             Ok(())
         }
         fn initialize(&mut self, _start: f64, _log: &Log) -> ModelResult<()> {
@@ -1398,17 +1353,41 @@ mod tests {
     #[test]
     fn two_instances_are_independent_and_exact() {
         let (a, b) = (new_instance("a"), new_instance("b"));
-        ok(set(b, 0, 5.0));
+        ok(set(b, vr("k"), 5.0));
         init(a);
         init(b);
         for n in 0..10 {
             ok(step(a, n as f64 * 0.1, 0.1));
             ok(step(b, n as f64 * 0.1, 0.1));
         }
-        assert!((get(a, 3) - (-2.0f64).exp()).abs() < 1e-14);
-        assert!((get(b, 3) - (-5.0f64).exp()).abs() < 1e-14);
+        assert!((get(a, vr("x")) - (-2.0f64).exp()).abs() < 1e-14);
+        assert!((get(b, vr("x")) - (-5.0f64).exp()).abs() < 1e-14);
         free(a);
         free(b);
+    }
+
+    /// The model sees each fmi2SetReal once, after all its values went through their bindings,
+    /// and a call refused by the checks never reaches it.
+    #[test]
+    fn after_set_runs_once_per_set_call() {
+        let c = new_instance("batch");
+        let calls = |c: C| {
+            unsafe { component::<Decay>(c) }
+                .unwrap()
+                .instance
+                .core
+                .model
+                .set_calls
+        };
+        let at_start = calls(c);
+        let vrs = [vr("k"), vr("u")];
+        let values = [3.0, 0.5];
+        // SAFETY: two references, two values.
+        ok(unsafe { set_real::<Decay>(c, vrs.as_ptr(), 2, values.as_ptr()) });
+        assert_eq!(calls(c), at_start + 1);
+        assert_eq!(set(c, 99, 1.0), fmi2Status::ERROR);
+        assert_eq!(calls(c), at_start + 1);
+        free(c);
     }
 
     #[test]
@@ -1428,7 +1407,7 @@ mod tests {
     #[test]
     fn a_panic_in_the_model_becomes_fmi2error_and_reset_recovers() {
         let c = new_instance("panicky");
-        ok(set(c, 4, 0.15));
+        ok(set(c, vr("panic_after"), 0.15));
         init(c);
         ok(step(c, 0.0, 0.1));
         assert_eq!(step(c, 0.1, 0.1), fmi2Status::ERROR);
@@ -1446,7 +1425,7 @@ mod tests {
         ok(unsafe { reset::<Decay>(c) });
         init(c);
         ok(step(c, 0.0, 0.1));
-        assert!((get(c, 3) - (-0.2f64).exp()).abs() < 1e-15);
+        assert!((get(c, vr("x")) - (-0.2f64).exp()).abs() < 1e-15);
         free(c);
     }
 
@@ -1455,23 +1434,23 @@ mod tests {
         let c = new_instance("strict");
         init(c);
         ok(step(c, 0.0, 0.1));
-        let before = get(c, 3);
-        assert_eq!(set(c, 2, f64::NAN), fmi2Status::ERROR);
-        assert_eq!(set(c, 2, f64::INFINITY), fmi2Status::ERROR);
+        let before = get(c, vr("x"));
+        assert_eq!(set(c, vr("u"), f64::NAN), fmi2Status::ERROR);
+        assert_eq!(set(c, vr("u"), f64::INFINITY), fmi2Status::ERROR);
         assert_eq!(set(c, 99, 1.0), fmi2Status::ERROR);
         assert_eq!(
-            set(c, 0, 3.0),
+            set(c, vr("k"), 3.0),
             fmi2Status::ERROR,
             "fixed parameter after init"
         );
-        assert_eq!(set(c, 3, 3.0), fmi2Status::ERROR, "an output");
+        assert_eq!(set(c, vr("x"), 3.0), fmi2Status::ERROR, "an output");
         assert!(
             messages(c)
                 .iter()
                 .any(|m| m.contains("u = NaN is not a finite number"))
         );
         ok(step(c, 0.1, 0.1));
-        assert_eq!(get(c, 3), before * (-0.2f64).exp());
+        assert_eq!(get(c, vr("x")), before * (-0.2f64).exp());
         assert_eq!(
             step(c, 0.5, 0.1),
             fmi2Status::ERROR,
@@ -1489,14 +1468,14 @@ mod tests {
     fn fmu_state_and_serialization_continue_bit_identically() {
         let c = new_instance("rollback");
         init(c);
-        ok(set(c, 2, 0.5));
+        ok(set(c, vr("u"), 0.5));
         ok(step(c, 0.0, 0.1));
         let mut state: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: live component and a valid out-pointer (for all calls below).
         unsafe {
             ok(get_fmu_state::<Decay>(c, &mut state));
             ok(step(c, 0.1, 0.1));
-            let reference = get(c, 3);
+            let reference = get(c, vr("x"));
             let mut size = 0usize;
             ok(serialized_fmu_state_size::<Decay>(c, state, &mut size));
             let mut bytes = vec![0 as fmi2Byte; size];
@@ -1508,7 +1487,7 @@ mod tests {
             ));
             ok(set_fmu_state::<Decay>(c, state));
             ok(step(c, 0.1, 0.1));
-            assert_eq!(get(c, 3).to_bits(), reference.to_bits());
+            assert_eq!(get(c, vr("x")).to_bits(), reference.to_bits());
 
             let other = new_instance("resumed");
             let mut restored: fmi2FMUstate = std::ptr::null_mut();
@@ -1520,7 +1499,7 @@ mod tests {
             ));
             ok(set_fmu_state::<Decay>(other, restored));
             ok(step(other, 0.1, 0.1));
-            assert_eq!(get(other, 3).to_bits(), reference.to_bits());
+            assert_eq!(get(other, vr("x")).to_bits(), reference.to_bits());
 
             bytes[size / 2] ^= 0x10;
             let mut bad: fmi2FMUstate = std::ptr::null_mut();

@@ -42,14 +42,13 @@ fn fingerprint_text<M: Model>() -> String {
     text
 }
 
-fn variable_fingerprint(v: &Variable) -> String {
+fn variable_fingerprint<M>(v: &Variable<M>) -> String {
     let start = match v.kind {
-        Kind::Real { start, .. } => start.map(|s| s.to_bits().to_string()),
-        Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => {
-            start.map(|s| s.to_string())
-        }
-        Kind::Boolean { start } => start.map(|s| s.to_string()),
-        Kind::String { start } => start.map(str::to_owned),
+        Kind::Real(real, _) => real.start.map(|s| s.to_bits().to_string()),
+        Kind::Integer(integer, _) => integer.start.map(|s| s.to_string()),
+        Kind::Enumeration(enumeration, _) => enumeration.start.map(|s| s.to_string()),
+        Kind::Boolean(boolean, _) => boolean.start.map(|s| s.to_string()),
+        Kind::String(text, _) => text.start.map(str::to_owned),
     };
     format!(
         "{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?};",

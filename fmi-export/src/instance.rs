@@ -6,11 +6,11 @@
 
 use crate::guid::guid;
 use crate::logging::{Category, Log};
-use crate::model::{Model, ModelError};
+use crate::model::{Model, ModelError, ModelResult};
 use crate::resource::resource_path;
 use crate::snapshot;
 use crate::state_machine::{Call, State};
-use crate::variables::{BaseType, Causality, Kind, SetPhase, Variable};
+use crate::variables::{Access, BaseType, Causality, Kind, SetPhase, Variable};
 use fmi_abi::fmi2::fmi2Status;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -70,6 +70,9 @@ impl<M: Model> Core<M> {
         for variable in M::VARIABLES {
             apply_start(&mut model, variable)?;
         }
+        model
+            .after_set()
+            .map_err(|e| Failure::refused(format!("start values: {e}")))?;
         Ok(Core {
             model,
             state: State::Instantiated,
@@ -80,26 +83,30 @@ impl<M: Model> Core<M> {
     }
 }
 
-/// Sets a declared start value through the model's setter, so the table is the one source.
-fn apply_start<M: Model>(model: &mut M, v: &Variable) -> CallResult<()> {
+/// Sets a declared start value through the variable's binding, so the table is the one source.
+fn apply_start<M: Model>(model: &mut M, v: &Variable<M>) -> CallResult<()> {
     let result = match v.kind {
-        Kind::Real { start: Some(s), .. } => model.set_real(v.vr, s),
-        Kind::Integer { start: Some(s), .. } | Kind::Enumeration { start: Some(s), .. } => {
-            model.set_integer(v.vr, s)
-        }
-        Kind::Boolean { start: Some(s) } => model.set_boolean(v.vr, s),
-        Kind::String { start: Some(s) } => model.set_string(v.vr, s),
-        _ => Ok(()),
+        Kind::Real(real, access) => start(model, real.start, access),
+        Kind::Integer(integer, access) => start(model, integer.start, access),
+        Kind::Enumeration(enumeration, access) => start(model, enumeration.start, access),
+        Kind::Boolean(boolean, access) => start(model, boolean.start, access),
+        Kind::String(text, access) => start(model, text.start.map(str::to_owned), access),
     };
     result.map_err(|e| Failure::refused(format!("start value of {}: {e}", v.name)))
 }
 
+fn start<M, T>(model: &mut M, value: Option<T>, access: Access<M, T>) -> ModelResult<()> {
+    match (value, access.set) {
+        (Some(value), Some(set)) => set(model, value),
+        _ => Ok(()),
+    }
+}
+
 /// What a get or set of one value reference needs, worked out once from its declaration, so
 /// the check per value is a load, a bit test and two comparisons.
-#[derive(Debug, Clone, Copy)]
-struct Slot {
-    /// Index into `M::VARIABLES`.
-    variable: u16,
+struct Slot<M: 'static> {
+    /// The declaration, with its binding.
+    variable: &'static Variable<M>,
     /// One bit per [`SetPhase`] in which fmi2Set* may change the variable.
     settable: u8,
     /// A Real value is accepted when `lower <= value <= upper` (so NaN never is): the declared
@@ -108,8 +115,17 @@ struct Slot {
     upper: f64,
 }
 
-impl Slot {
-    fn new(index: u16, v: &Variable) -> Self {
+// By hand: derived impls would demand `M: Clone`.
+impl<M> Clone for Slot<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M> Copy for Slot<M> {}
+
+impl<M> Slot<M> {
+    fn new(v: &'static Variable<M>) -> Self {
         let settable = [
             SetPhase::Instantiated,
             SetPhase::Initialization,
@@ -124,11 +140,11 @@ impl Slot {
             f64::INFINITY
         };
         let (min, max) = match v.kind {
-            Kind::Real { min, max, .. } => (min, max),
+            Kind::Real(real, _) => (real.min, real.max),
             _ => (None, None),
         };
         Slot {
-            variable: index,
+            variable: v,
             settable,
             lower: min.unwrap_or(-unbounded).max(-unbounded),
             upper: max.unwrap_or(unbounded).min(unbounded),
@@ -146,29 +162,27 @@ fn phase_bit(phase: SetPhase) -> u8 {
 
 /// Value reference -> [`Slot`], per base type, built once per instance so a get/set costs an
 /// array look-up, not a search.
-#[derive(Debug, Clone, Default)]
-struct Index {
-    by_type: [Vec<Option<Slot>>; 4],
+struct Index<M: 'static> {
+    by_type: [Vec<Option<Slot<M>>>; 4],
 }
 
-impl Index {
-    fn new(variables: &[Variable]) -> Self {
-        let mut index = Index::default();
-        for (i, v) in variables.iter().enumerate() {
-            let Ok(i) = u16::try_from(i) else {
-                break;
-            };
+impl<M> Index<M> {
+    fn new(variables: &'static [Variable<M>]) -> Self {
+        let mut index = Index {
+            by_type: [Vec::new(), Vec::new(), Vec::new(), Vec::new()],
+        };
+        for v in variables {
             let table = &mut index.by_type[v.kind.base_type() as usize];
             let vr = v.vr as usize;
             if table.len() <= vr {
                 table.resize(vr + 1, None);
             }
-            table[vr] = Some(Slot::new(i, v));
+            table[vr] = Some(Slot::new(v));
         }
         index
     }
 
-    fn find(&self, base: BaseType, vr: u32) -> Option<&Slot> {
+    fn find(&self, base: BaseType, vr: u32) -> Option<&Slot<M>> {
         self.by_type[base as usize].get(vr as usize)?.as_ref()
     }
 }
@@ -179,7 +193,7 @@ pub struct Instance<M: Model> {
     pub resource_dir: Option<PathBuf>,
     pub log: Log,
     pub core: Core<M>,
-    index: Index,
+    index: Index<M>,
 }
 
 impl<M: Model> Instance<M> {
@@ -328,19 +342,16 @@ impl<M: Model> Instance<M> {
     }
 
     /// The declaration of `vr`, or a refusal naming the reference and the type.
-    pub fn declaration(&self, base: BaseType, vr: u32) -> CallResult<&'static Variable> {
-        let slot = self.slot(base, vr)?;
-        M::VARIABLES
-            .get(usize::from(slot.variable))
-            .ok_or_else(|| unknown(base, vr))
+    pub fn declaration(&self, base: BaseType, vr: u32) -> CallResult<&'static Variable<M>> {
+        Ok(self.slot(base, vr)?.variable)
     }
 
-    fn slot(&self, base: BaseType, vr: u32) -> CallResult<&Slot> {
+    fn slot(&self, base: BaseType, vr: u32) -> CallResult<&Slot<M>> {
         self.index.find(base, vr).ok_or_else(|| unknown(base, vr))
     }
 
     /// Refuses a set of `vr` that the state machine or the variable's causality does not allow.
-    fn check_settable(&self, base: BaseType, vr: u32) -> CallResult<&Slot> {
+    fn check_settable(&self, base: BaseType, vr: u32) -> CallResult<&Slot<M>> {
         let slot = self.slot(base, vr)?;
         let phase = match self.core.state {
             State::Instantiated => SetPhase::Instantiated,
@@ -367,47 +378,60 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// fmi2GetReal: each value through its binding.
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult<()> {
-        for vr in vrs {
-            self.slot(BaseType::Real, *vr)?;
+        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let Kind::Real(_, access) = self.declaration(BaseType::Real, *vr)?.kind else {
+                return Err(unknown(BaseType::Real, *vr));
+            };
+            *slot = (access.get)(&self.core.model).map_err(refused)?;
         }
-        self.core.model.get_reals(vrs, out).map_err(refused)
+        Ok(())
     }
 
-    /// Sets Real values after checking all of them, so a refused call changes nothing.
+    /// fmi2SetReal: every value checked first, so a refused call changes nothing, then each
+    /// through its binding.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult<()> {
         for (vr, value) in vrs.iter().zip(values) {
             let slot = self.check_settable(BaseType::Real, *vr)?;
             if !slot.accepts_real(*value) {
-                check_real_value(self.declaration(BaseType::Real, *vr)?, *value)?;
+                check_real_value(slot.variable, *value)?;
             }
         }
-        self.core.model.set_reals(vrs, values).map_err(refused)
+        self.set_each(BaseType::Real, vrs, values, |kind| match kind {
+            Kind::Real(_, access) => access.set,
+            _ => None,
+        })
     }
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult<()> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            self.slot(BaseType::Integer, *vr)?;
-            *slot = self.core.model.get_integer(*vr).map_err(refused)?;
+            let access = match self.declaration(BaseType::Integer, *vr)?.kind {
+                Kind::Integer(_, access) | Kind::Enumeration(_, access) => access,
+                _ => return Err(unknown(BaseType::Integer, *vr)),
+            };
+            *slot = (access.get)(&self.core.model).map_err(refused)?;
         }
         Ok(())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult<()> {
         for (vr, value) in vrs.iter().zip(values) {
-            self.check_settable(BaseType::Integer, *vr)?;
-            check_integer_value(self.declaration(BaseType::Integer, *vr)?, *value)?;
+            let slot = self.check_settable(BaseType::Integer, *vr)?;
+            check_integer_value(slot.variable, *value)?;
         }
-        for (vr, value) in vrs.iter().zip(values) {
-            self.core.model.set_integer(*vr, *value).map_err(refused)?;
-        }
-        Ok(())
+        self.set_each(BaseType::Integer, vrs, values, |kind| match kind {
+            Kind::Integer(_, access) | Kind::Enumeration(_, access) => access.set,
+            _ => None,
+        })
     }
 
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult<()> {
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            self.slot(BaseType::Boolean, *vr)?;
-            *slot = self.core.model.get_boolean(*vr).map_err(refused)?;
+            let Kind::Boolean(_, access) = self.declaration(BaseType::Boolean, *vr)?.kind else {
+                return Err(unknown(BaseType::Boolean, *vr));
+            };
+            *slot = (access.get)(&self.core.model).map_err(refused)?;
         }
         Ok(())
     }
@@ -416,25 +440,56 @@ impl<M: Model> Instance<M> {
         for vr in vrs {
             self.check_settable(BaseType::Boolean, *vr)?;
         }
-        for (vr, value) in vrs.iter().zip(values) {
-            self.core.model.set_boolean(*vr, *value).map_err(refused)?;
-        }
-        Ok(())
+        self.set_each(BaseType::Boolean, vrs, values, |kind| match kind {
+            Kind::Boolean(_, access) => access.set,
+            _ => None,
+        })
     }
 
     pub fn get_string(&self, vr: u32) -> CallResult<String> {
-        self.declaration(BaseType::String, vr)?;
-        self.core.model.get_string(vr).map_err(refused)
+        let Kind::String(_, access) = self.declaration(BaseType::String, vr)?.kind else {
+            return Err(unknown(BaseType::String, vr));
+        };
+        (access.get)(&self.core.model).map_err(refused)
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> CallResult<()> {
         for vr in vrs {
             self.check_settable(BaseType::String, *vr)?;
         }
+        self.set_each(BaseType::String, vrs, values, |kind| match kind {
+            Kind::String(_, access) => access.set,
+            _ => None,
+        })
+    }
+
+    /// Hands checked values to their bindings (`setter` picks the binding of the base type),
+    /// then lets the model see the call as a whole ([`Model::after_set`]), even when a binding
+    /// refused a value, so the model is never left with half a set applied unseen.
+    fn set_each<T: Clone>(
+        &mut self,
+        base: BaseType,
+        vrs: &[u32],
+        values: &[T],
+        setter: impl Fn(Kind<M>) -> Option<fn(&mut M, T) -> ModelResult<()>>,
+    ) -> CallResult<()> {
+        let mut result = Ok(());
         for (vr, value) in vrs.iter().zip(values) {
-            self.core.model.set_string(*vr, value).map_err(refused)?;
+            let variable = self.declaration(base, *vr)?;
+            let Some(set) = setter(variable.kind) else {
+                let name = variable.name;
+                result = Err(Failure::refused(format!(
+                    "{name} is declared without a setter"
+                )));
+                break;
+            };
+            if let Err(error) = set(&mut self.core.model, value.clone()) {
+                result = Err(refused(error));
+                break;
+            }
         }
-        Ok(())
+        let after = self.core.model.after_set().map_err(refused);
+        result.and(after)
     }
 
     pub fn set_input_derivatives(
@@ -462,9 +517,10 @@ impl<M: Model> Instance<M> {
             }
         }
         for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
+            let input = self.declaration(BaseType::Real, *vr)?;
             self.core
                 .model
-                .set_input_derivative(*vr, *order, *value)
+                .set_input_derivative(input, *order, *value)
                 .map_err(refused)?;
         }
         Ok(())
@@ -488,7 +544,7 @@ impl<M: Model> Instance<M> {
             *slot = self
                 .core
                 .model
-                .output_derivative(*vr, *order)
+                .output_derivative(variable, *order)
                 .map_err(refused)?;
         }
         Ok(())
@@ -506,14 +562,14 @@ impl<M: Model> Instance<M> {
             return Err(Failure::refused("providesDirectionalDerivative is false"));
         }
         for (unknown, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
-            self.declaration(BaseType::Real, *unknown)?;
+            let unknown = self.declaration(BaseType::Real, *unknown)?;
             let mut sum = 0.0;
             for (known, seed) in knowns.iter().zip(dv_known) {
-                self.declaration(BaseType::Real, *known)?;
+                let known = self.declaration(BaseType::Real, *known)?;
                 sum += self
                     .core
                     .model
-                    .partial_derivative(*unknown, *known)
+                    .partial_derivative(unknown, known)
                     .map_err(refused)?
                     * seed;
             }
@@ -564,33 +620,45 @@ fn refused(error: ModelError) -> Failure {
 
 /// NaN is never a value; an input must be finite (a sensor's inf is a fault, not a reading);
 /// declared bounds are enforced.
-fn check_real_value(v: &Variable, value: f64) -> CallResult<()> {
+fn check_real_value<M>(v: &Variable<M>, value: f64) -> CallResult<()> {
     if value.is_nan() || (v.causality == Causality::Input && !value.is_finite()) {
         return Err(Failure::refused(format!(
             "{} = {value} is not a finite number",
             v.name
         )));
     }
-    if let Kind::Real { min, max, unit, .. } = v.kind {
-        let below = min.is_some_and(|m| value < m);
-        let above = max.is_some_and(|m| value > m);
+    if let Kind::Real(real, _) = v.kind {
+        let below = real.min.is_some_and(|m| value < m);
+        let above = real.max.is_some_and(|m| value > m);
         if below || above {
             return Err(Failure::refused(format!(
-                "{} = {value} {unit} is outside [{}, {}]",
+                "{} = {value} {} is outside [{}, {}]",
                 v.name,
-                min.unwrap_or(f64::NEG_INFINITY),
-                max.unwrap_or(f64::INFINITY)
+                real.unit,
+                real.min.unwrap_or(f64::NEG_INFINITY),
+                real.max.unwrap_or(f64::INFINITY)
             )));
         }
     }
     Ok(())
 }
 
-fn check_integer_value(v: &Variable, value: i32) -> CallResult<()> {
+/// Declared bounds of an Integer; an enumeration takes only its items' values.
+fn check_integer_value<M>(v: &Variable<M>, value: i32) -> CallResult<()> {
     let (min, max) = match v.kind {
-        Kind::Integer { min, max, .. } => (min, max),
-        Kind::Enumeration { declared_type, .. } => {
-            (Some(1), i32::try_from(declared_type.items.len()).ok())
+        Kind::Integer(integer, _) => (integer.min, integer.max),
+        Kind::Enumeration(enumeration, _) => {
+            let items = enumeration.declared_type;
+            if items.has_value(value) {
+                return Ok(());
+            }
+            let values: Vec<String> = items.items.iter().map(|i| i.value.to_string()).collect();
+            return Err(Failure::refused(format!(
+                "{} = {value} is not one of the values of {} ({})",
+                v.name,
+                items.name,
+                values.join(", ")
+            )));
         }
         _ => (None, None),
     };

@@ -31,4 +31,7 @@ pub use describe::{DescribeError, XmlError, describe, model_description_xml};
 pub use guid::guid;
 pub use logging::Log;
 pub use model::{Capabilities, DefaultExperiment, Model, ModelError, ModelInfo, ModelResult};
-pub use variables::{BaseType, Causality, EnumerationType, Initial, Kind, Variability, Variable};
+pub use variables::{
+    Access, BaseType, Boolean, Causality, Enumeration, EnumerationItem, EnumerationType, Initial,
+    Integer, Kind, Real, Text, Variability, Variable, table,
+};

@@ -68,56 +68,24 @@ pub type ModelResult<T> = Result<T, ModelError>;
 
 /// A Co-Simulation model. The export layer owns the FMI state machine, the value-reference
 /// checks (type, causality, variability against [`Model::VARIABLES`]), logging, FMU state and the
-/// C ABI; the model only sees value references that exist with the right type, at a time when
-/// setting them is allowed.
+/// C ABI, and serves fmi2Get/Set* through the bindings of [`Model::VARIABLES`]; the model only
+/// sees values that belong to a variable of the right type, at a time when setting it is
+/// allowed, within its declared range.
 ///
 /// The whole model value is the FMU state: `Clone` is fmi2GetFMUstate, serde is
 /// fmi2SerializeFMUstate. Start values declared in [`Model::VARIABLES`] are applied through the
-/// setters right after `Default::default()`, so the table is the one source of defaults.
+/// bindings right after `Default::default()`, so the table is the one source of defaults.
 pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static {
     const INFO: ModelInfo;
-    const VARIABLES: &'static [Variable];
+    /// Every variable, each declared once with the field it is bound to; assembled with
+    /// [`table`](crate::variables::table), which numbers the value references.
+    const VARIABLES: &'static [Variable<Self>];
 
-    fn get_real(&self, vr: u32) -> ModelResult<f64>;
-    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
-
-    /// One fmi2GetReal call's references, every one already checked against
-    /// [`Model::VARIABLES`]. The default reads them one by one; a model whose outputs come from
-    /// one evaluation can serve the batch in one pass.
-    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            *slot = self.get_real(*vr)?;
-        }
+    /// Called once at the end of every fmi2Set* call, after each of its values went through
+    /// its binding (and once after the start values): a model that derives something from
+    /// several of its inputs does it here once per call, not once per value.
+    fn after_set(&mut self) -> ModelResult<()> {
         Ok(())
-    }
-
-    /// One fmi2SetReal call's values, every one already checked (settable now, finite, within
-    /// its bounds). The default sets them one by one; a model that recomputes something per
-    /// change can apply the batch at once.
-    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
-        for (vr, value) in vrs.iter().zip(values) {
-            self.set_real(*vr, *value)?;
-        }
-        Ok(())
-    }
-
-    fn get_integer(&self, vr: u32) -> ModelResult<i32> {
-        Err(ModelError::invalid(format!("no Integer variable {vr}")))
-    }
-    fn set_integer(&mut self, vr: u32, _value: i32) -> ModelResult<()> {
-        Err(ModelError::invalid(format!("no Integer variable {vr}")))
-    }
-    fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
-        Err(ModelError::invalid(format!("no Boolean variable {vr}")))
-    }
-    fn set_boolean(&mut self, vr: u32, _value: bool) -> ModelResult<()> {
-        Err(ModelError::invalid(format!("no Boolean variable {vr}")))
-    }
-    fn get_string(&self, vr: u32) -> ModelResult<String> {
-        Err(ModelError::invalid(format!("no String variable {vr}")))
-    }
-    fn set_string(&mut self, vr: u32, _value: &str) -> ModelResult<()> {
-        Err(ModelError::invalid(format!("no String variable {vr}")))
     }
 
     /// Called by fmi2ExitInitializationMode: check parameters, compute the initial state.
@@ -127,25 +95,37 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     /// was before the call, so a rollback-free master can still read consistent outputs.
     fn do_step(&mut self, time: f64, step: f64, log: &Log) -> ModelResult<()>;
 
-    /// fmi2SetRealInputDerivatives: the `order`-th time derivative of a Real input, valid over the
-    /// next step.
-    fn set_input_derivative(&mut self, vr: u32, _order: i32, _value: f64) -> ModelResult<()> {
+    /// fmi2SetRealInputDerivatives: the `order`-th time derivative of the Real input `input`,
+    /// valid over the next step.
+    fn set_input_derivative(
+        &mut self,
+        input: &Variable<Self>,
+        _order: i32,
+        _value: f64,
+    ) -> ModelResult<()> {
         Err(ModelError::invalid(format!(
-            "input derivatives are not supported (variable {vr})"
+            "input derivatives are not supported ({})",
+            input.name
         )))
     }
 
     /// fmi2GetRealOutputDerivatives.
-    fn output_derivative(&self, vr: u32, order: i32) -> ModelResult<f64> {
+    fn output_derivative(&self, output: &Variable<Self>, order: i32) -> ModelResult<f64> {
         Err(ModelError::invalid(format!(
-            "output derivatives of order {order} are not supported (variable {vr})"
+            "output derivatives of order {order} are not supported ({})",
+            output.name
         )))
     }
 
     /// One entry of the Jacobian, d(unknown)/d(known), for fmi2GetDirectionalDerivative.
-    fn partial_derivative(&self, unknown: u32, known: u32) -> ModelResult<f64> {
+    fn partial_derivative(
+        &self,
+        unknown: &Variable<Self>,
+        known: &Variable<Self>,
+    ) -> ModelResult<f64> {
         Err(ModelError::invalid(format!(
-            "directional derivatives are not supported (d{unknown}/d{known})"
+            "directional derivatives are not supported (d{}/d{})",
+            unknown.name, known.name
         )))
     }
 }

@@ -5,76 +5,46 @@ use crate::controller::{Controller, ControllerParams};
 use crate::laws::{Law, Measurements};
 use crate::lqr::{Vehicle, design_lqr};
 use crate::pid::PidMeasurement;
-use fmi_export::variables::{EnumerationType, Kind};
+use fmi_export::variables::{
+    Access, Boolean, Enumeration, EnumerationItem, EnumerationType, Kind, Real, count, table,
+};
 use fmi_export::{
-    Capabilities, Causality, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult,
-    Variability, Variable,
+    Capabilities, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult, Variable,
+    field,
 };
 use serde::{Deserialize, Serialize};
 
-/// Value references, one namespace per base type.
-pub mod vr {
-    pub const K1: u32 = 0;
-    pub const K2: u32 = 1;
-    pub const K3: u32 = 2;
-    pub const K4: u32 = 3;
-    pub const KB: u32 = 4;
-    pub const KG: u32 = 5;
-    pub const ALPHA: u32 = 6;
-    pub const KP: u32 = 7;
-    pub const KI: u32 = 8;
-    pub const KD: u32 = 9;
-    pub const PID_SETPOINT: u32 = 10;
-    pub const PID_TF: u32 = 11;
-    pub const MS: u32 = 12;
-    pub const MU: u32 = 13;
-    pub const KS: u32 = 14;
-    pub const BS: u32 = 15;
-    pub const KT: u32 = 16;
-    pub const BT: u32 = 17;
-    pub const Q_ACC: u32 = 18;
-    pub const Q_SUSP: u32 = 19;
-    pub const Q_TIRE: u32 = 20;
-    pub const R: u32 = 21;
-    pub const F_MAX: u32 = 22;
-    pub const RATE_MAX: u32 = 23;
-    pub const TAU: u32 = 24;
-    pub const LQR_K1: u32 = 25;
-    pub const LQR_K4: u32 = 28;
-    pub const SUSP_DEFLECTION: u32 = 29;
-    pub const ZS_DOT: u32 = 30;
-    pub const TIRE_DEFLECTION: u32 = 31;
-    pub const ZU_DOT: u32 = 32;
-    pub const ZS: u32 = 33;
-    pub const ZS_DDOT: u32 = 34;
-    pub const F: u32 = 35;
-    pub const F_DEMAND: u32 = 36;
-    /// Integer (Enumeration) references.
-    pub const LAW: u32 = 0;
-    pub const PID_MEASUREMENT: u32 = 1;
-    /// Boolean references.
-    pub const SEMI_ACTIVE: u32 = 0;
-    pub const SATURATED: u32 = 1;
+type V = Variable<SuspensionController>;
+
+const fn item(name: &'static str, value: i32, description: &'static str) -> EnumerationItem {
+    EnumerationItem {
+        name,
+        value,
+        description,
+    }
 }
 
 pub static LAW_TYPE: EnumerationType = EnumerationType {
     name: "ControlLaw",
     description: "The control law that computes the actuator force",
     items: &[
-        ("passive", "F = 0"),
-        (
+        item("passive", 1, "F = 0"),
+        item(
             "full_state",
+            2,
             "F = k1*(zs-zu) + k2*zs' + k3*(zu-zr) + k4*zu' (thesis eq. 2-17)",
         ),
-        ("skyhook", "F = kb*zs' (thesis eq. 2-18)"),
-        (
+        item("skyhook", 3, "F = kb*zs' (thesis eq. 2-18)"),
+        item(
             "pid",
+            4,
             "PID on pid_measurement, derivative on the measurement, anti-windup",
         ),
-        ("groundhook", "F = -kg*zu'"),
-        ("hybrid", "alpha*skyhook + (1-alpha)*groundhook"),
-        (
+        item("groundhook", 5, "F = -kg*zu'"),
+        item("hybrid", 6, "alpha*skyhook + (1-alpha)*groundhook"),
+        item(
             "lqr",
+            7,
             "full-state law with gains designed by LQR at initialisation",
         ),
     ],
@@ -84,14 +54,16 @@ pub static PID_MEASUREMENT_TYPE: EnumerationType = EnumerationType {
     name: "PidMeasurement",
     description: "The signal the PID regulates",
     items: &[
-        ("body_displacement", "zs, m"),
-        ("body_velocity", "zs', m/s"),
-        ("body_acceleration", "zs'', m/s2"),
-        ("suspension_deflection", "zs - zu, m"),
+        item("body_displacement", 1, "zs, m"),
+        item("body_velocity", 2, "zs', m/s"),
+        item("body_acceleration", 3, "zs'', m/s2"),
+        item("suspension_deflection", 4, "zs - zu, m"),
     ],
 };
 
-const INPUTS: &[&str] = &[
+/// Every output depends on every measurement at the same instant (the force is computed at the
+/// communication point).
+const MEASURED: &[&str] = &[
     "susp_deflection",
     "zs_dot",
     "tire_deflection",
@@ -100,94 +72,15 @@ const INPUTS: &[&str] = &[
     "zs_ddot",
 ];
 
-const fn real(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: Kind::Real {
-            unit,
-            min: None,
-            max: None,
-            nominal: None,
-            start: None,
-        },
-        depends_on: &[],
-    }
-}
-
-/// A parameter with a start value and optional bounds.
-const fn param(
-    v: Variable,
-    start: f64,
-    min: Option<f64>,
-    max: Option<f64>,
-    tunable: bool,
-) -> Variable {
-    let Kind::Real { unit, nominal, .. } = v.kind else {
-        return v;
+/// The [`Access`] of a controller parameter (a path in [`ControllerParams`]): read as set,
+/// changed through [`SuspensionController::tune`], which a running controller may refuse.
+macro_rules! tuned {
+    ($($path:ident).+) => {
+        Access::read_write(
+            |c| Ok(c.params.$($path).+),
+            |c, value| c.tune(|p| p.$($path).+ = value),
+        )
     };
-    Variable {
-        variability: if tunable {
-            Variability::Tunable
-        } else {
-            Variability::Fixed
-        },
-        kind: Kind::Real {
-            unit,
-            min,
-            max,
-            nominal,
-            start: Some(start),
-        },
-        ..v
-    }
-}
-
-const fn input(v: Variable) -> Variable {
-    let Kind::Real { unit, .. } = v.kind else {
-        return v;
-    };
-    Variable {
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        kind: Kind::Real {
-            unit,
-            min: None,
-            max: None,
-            nominal: None,
-            start: Some(0.0),
-        },
-        ..v
-    }
-}
-
-const fn output(
-    v: Variable,
-    variability: Variability,
-    depends_on: &'static [&'static str],
-) -> Variable {
-    Variable {
-        causality: Causality::Output,
-        variability,
-        depends_on,
-        ..v
-    }
-}
-
-const fn calculated(v: Variable) -> Variable {
-    Variable {
-        causality: Causality::CalculatedParameter,
-        ..v
-    }
 }
 
 const INF: f64 = f64::INFINITY;
@@ -197,379 +90,285 @@ const VEHICLE: Vehicle = Vehicle::DEFAULT;
 
 /// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
 /// (checked by a test), so the library and the FMU start from the same controller.
-pub const VARIABLES: &[Variable] = &[
-    param(
-        real(
-            "k1",
-            vr::K1,
-            "N/m",
-            "Full-state gain on the suspension deflection zs - zu",
+const PARAMETERS: &[V] = &[
+    V::parameter(
+        "law",
+        "Control law",
+        Kind::Enumeration(
+            Enumeration {
+                declared_type: &LAW_TYPE,
+                start: Some(3),
+            },
+            Access::read_write(|c| Ok(c.params.law.fmi_value()), |c, law| c.set_law(law)),
         ),
-        9610.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "k2",
-            vr::K2,
-            "N.s/m",
-            "Full-state gain on the body velocity zs'",
+    V::parameter(
+        "pid_measurement",
+        "The measurement the PID regulates",
+        Kind::Enumeration(
+            Enumeration {
+                declared_type: &PID_MEASUREMENT_TYPE,
+                start: Some(2),
+            },
+            Access::read_write(
+                |c| Ok(c.params.pid.measurement.fmi_value()),
+                |c, measurement| c.set_pid_measurement(measurement),
+            ),
         ),
-        -958.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "k3",
-            vr::K3,
-            "N/m",
-            "Full-state gain on the tire deflection zu - zr",
+    V::parameter(
+        "semi_active",
+        "Only dissipate, as a controllable damper: F*(zs_dot - zu_dot) <= 0, else 0",
+        Kind::Boolean(Boolean { start: Some(false) }, tuned!(semi_active)),
+    ),
+    V::tunable(
+        "k1",
+        "Full-state gain on the suspension deflection zs - zu",
+        Kind::Real(Real::unit("N/m").start(9610.0), tuned!(full_state.k1)),
+    ),
+    V::tunable(
+        "k2",
+        "Full-state gain on the body velocity zs'",
+        Kind::Real(Real::unit("N.s/m").start(-958.0), tuned!(full_state.k2)),
+    ),
+    V::tunable(
+        "k3",
+        "Full-state gain on the tire deflection zu - zr",
+        Kind::Real(Real::unit("N/m").start(9350.0), tuned!(full_state.k3)),
+    ),
+    V::tunable(
+        "k4",
+        "Full-state gain on the wheel velocity zu'",
+        Kind::Real(Real::unit("N.s/m").start(23.7), tuned!(full_state.k4)),
+    ),
+    V::tunable(
+        "kb",
+        "Skyhook gain: F = kb*zs' (< 0 damps the body)",
+        Kind::Real(Real::unit("N.s/m").start(-4000.0), tuned!(kb)),
+    ),
+    V::tunable(
+        "kg",
+        "Groundhook gain: F = -kg*zu' (< 0 damps the wheel)",
+        Kind::Real(Real::unit("N.s/m").start(-1000.0), tuned!(kg)),
+    ),
+    V::tunable(
+        "alpha",
+        "Hybrid blend: 1 = skyhook, 0 = groundhook",
+        Kind::Real(Real::unit("").start(0.5).min(0.0).max(1.0), tuned!(alpha)),
+    ),
+    V::tunable(
+        "kp",
+        "PID proportional gain (unit depends on pid_measurement)",
+        Kind::Real(Real::unit("").start(4000.0), tuned!(pid.kp)),
+    ),
+    V::tunable(
+        "ki",
+        "PID integral gain (unit depends on pid_measurement)",
+        Kind::Real(Real::unit("").start(1000.0), tuned!(pid.ki)),
+    ),
+    V::tunable(
+        "kd",
+        "PID derivative gain (unit depends on pid_measurement)",
+        Kind::Real(Real::unit("").start(30.0), tuned!(pid.kd)),
+    ),
+    V::tunable(
+        "pid_setpoint",
+        "PID setpoint r, in the unit of pid_measurement",
+        Kind::Real(Real::unit("").start(0.0), tuned!(pid.setpoint)),
+    ),
+    V::parameter(
+        "pid_tf",
+        "Time constant of the PID derivative filter (0 = unfiltered)",
+        Kind::Real(Real::unit("s").start(0.01).min(0.0), tuned!(pid.tf)),
+    ),
+    V::parameter(
+        "ms",
+        "LQR design vehicle: sprung mass",
+        Kind::Real(
+            Real::unit("kg").start(VEHICLE.ms).min(0.0),
+            tuned!(lqr.vehicle.ms),
         ),
-        9350.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "k4",
-            vr::K4,
-            "N.s/m",
-            "Full-state gain on the wheel velocity zu'",
+    V::parameter(
+        "mu",
+        "LQR design vehicle: unsprung mass",
+        Kind::Real(
+            Real::unit("kg").start(VEHICLE.mu).min(0.0),
+            tuned!(lqr.vehicle.mu),
         ),
-        23.7,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "kb",
-            vr::KB,
-            "N.s/m",
-            "Skyhook gain: F = kb*zs' (< 0 damps the body)",
+    V::parameter(
+        "ks",
+        "LQR design vehicle: suspension stiffness",
+        Kind::Real(
+            Real::unit("N/m").start(VEHICLE.ks).min(0.0),
+            tuned!(lqr.vehicle.ks),
         ),
-        -4000.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "kg",
-            vr::KG,
-            "N.s/m",
-            "Groundhook gain: F = -kg*zu' (< 0 damps the wheel)",
+    V::parameter(
+        "bs",
+        "LQR design vehicle: suspension damping",
+        Kind::Real(
+            Real::unit("N.s/m").start(VEHICLE.bs).min(0.0),
+            tuned!(lqr.vehicle.bs),
         ),
-        -1000.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "alpha",
-            vr::ALPHA,
-            "",
-            "Hybrid blend: 1 = skyhook, 0 = groundhook",
+    V::parameter(
+        "kt",
+        "LQR design vehicle: tire stiffness",
+        Kind::Real(
+            Real::unit("N/m").start(VEHICLE.kt).min(0.0),
+            tuned!(lqr.vehicle.kt),
         ),
-        0.5,
-        Some(0.0),
-        Some(1.0),
-        true,
     ),
-    param(
-        real(
-            "kp",
-            vr::KP,
-            "",
-            "PID proportional gain (unit depends on pid_measurement)",
+    V::parameter(
+        "bt",
+        "LQR design vehicle: tire damping",
+        Kind::Real(
+            Real::unit("N.s/m").start(VEHICLE.bt).min(0.0),
+            tuned!(lqr.vehicle.bt),
         ),
-        4000.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "ki",
-            vr::KI,
-            "",
-            "PID integral gain (unit depends on pid_measurement)",
+    V::parameter(
+        "q_acc",
+        "LQR weight on zs'' squared",
+        Kind::Real(
+            Real::unit("s4/m2").start(1.0).min(0.0),
+            tuned!(lqr.weights.q_acc),
         ),
-        1000.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "kd",
-            vr::KD,
-            "",
-            "PID derivative gain (unit depends on pid_measurement)",
+    V::parameter(
+        "q_susp",
+        "LQR weight on (zs - zu) squared",
+        Kind::Real(
+            Real::unit("1/m2").start(1.0 / (0.05 * 0.05)).min(0.0),
+            tuned!(lqr.weights.q_susp),
         ),
-        30.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "pid_setpoint",
-            vr::PID_SETPOINT,
-            "",
-            "PID setpoint r, in the unit of pid_measurement",
+    V::parameter(
+        "q_tire",
+        "LQR weight on (zu - zr) squared",
+        Kind::Real(
+            Real::unit("1/m2").start(1.0 / (0.005 * 0.005)).min(0.0),
+            tuned!(lqr.weights.q_tire),
         ),
-        0.0,
-        None,
-        None,
-        true,
     ),
-    param(
-        real(
-            "pid_tf",
-            vr::PID_TF,
-            "s",
-            "Time constant of the PID derivative filter (0 = unfiltered)",
+    V::parameter(
+        "r",
+        "LQR weight on F squared (> 0)",
+        Kind::Real(
+            Real::unit("1/N2").start(1.0 / (2000.0 * 2000.0)),
+            tuned!(lqr.weights.r),
         ),
-        0.01,
-        Some(0.0),
-        None,
-        false,
     ),
-    param(
-        real("ms", vr::MS, "kg", "LQR design vehicle: sprung mass"),
-        VEHICLE.ms,
-        Some(0.0),
-        None,
-        false,
+    V::parameter(
+        "f_max",
+        "Actuator force limit: supply pressure (2000 psi = 13.79 MPa on the rig) times piston area; INF = ideal",
+        Kind::Real(Real::unit("N").start(INF), tuned!(actuator.f_max)),
     ),
-    param(
-        real("mu", vr::MU, "kg", "LQR design vehicle: unsprung mass"),
-        VEHICLE.mu,
-        Some(0.0),
-        None,
-        false,
+    V::parameter(
+        "rate_max",
+        "Actuator rate limit; INF = ideal",
+        Kind::Real(Real::unit("N/s").start(INF), tuned!(actuator.rate_max)),
     ),
-    param(
-        real(
-            "ks",
-            vr::KS,
-            "N/m",
-            "LQR design vehicle: suspension stiffness",
-        ),
-        VEHICLE.ks,
-        Some(0.0),
-        None,
-        false,
+    V::parameter(
+        "tau",
+        "Actuator first-order lag (servo-valve bandwidth); 0 = none",
+        Kind::Real(Real::unit("s").start(0.0).min(0.0), tuned!(actuator.tau)),
     ),
-    param(
-        real(
-            "bs",
-            vr::BS,
-            "N.s/m",
-            "LQR design vehicle: suspension damping",
-        ),
-        VEHICLE.bs,
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real("kt", vr::KT, "N/m", "LQR design vehicle: tire stiffness"),
-        VEHICLE.kt,
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real("bt", vr::BT, "N.s/m", "LQR design vehicle: tire damping"),
-        VEHICLE.bt,
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real("q_acc", vr::Q_ACC, "s4/m2", "LQR weight on zs'' squared"),
-        1.0,
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real(
-            "q_susp",
-            vr::Q_SUSP,
-            "1/m2",
-            "LQR weight on (zs - zu) squared",
-        ),
-        1.0 / (0.05 * 0.05),
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real(
-            "q_tire",
-            vr::Q_TIRE,
-            "1/m2",
-            "LQR weight on (zu - zr) squared",
-        ),
-        1.0 / (0.005 * 0.005),
-        Some(0.0),
-        None,
-        false,
-    ),
-    param(
-        real("r", vr::R, "1/N2", "LQR weight on F squared (> 0)"),
-        1.0 / (2000.0 * 2000.0),
-        None,
-        None,
-        false,
-    ),
-    param(
-        real(
-            "f_max",
-            vr::F_MAX,
-            "N",
-            "Actuator force limit: supply pressure (2000 psi = 13.79 MPa on the rig) times piston area; INF = ideal",
-        ),
-        INF,
-        None,
-        None,
-        false,
-    ),
-    param(
-        real(
-            "rate_max",
-            vr::RATE_MAX,
-            "N/s",
-            "Actuator rate limit; INF = ideal",
-        ),
-        INF,
-        None,
-        None,
-        false,
-    ),
-    param(
-        real(
-            "tau",
-            vr::TAU,
-            "s",
-            "Actuator first-order lag (servo-valve bandwidth); 0 = none",
-        ),
-        0.0,
-        Some(0.0),
-        None,
-        false,
-    ),
-    calculated(real(
-        "lqr_k1",
-        vr::LQR_K1,
-        "N/m",
-        "k1 designed by LQR from the vehicle and weights",
-    )),
-    calculated(real(
-        "lqr_k2",
-        vr::LQR_K1 + 1,
-        "N.s/m",
-        "k2 designed by LQR",
-    )),
-    calculated(real("lqr_k3", vr::LQR_K1 + 2, "N/m", "k3 designed by LQR")),
-    calculated(real("lqr_k4", vr::LQR_K4, "N.s/m", "k4 designed by LQR")),
-    input(real(
-        "susp_deflection",
-        vr::SUSP_DEFLECTION,
-        "m",
-        "Suspension deflection zs - zu from equilibrium",
-    )),
-    input(real("zs_dot", vr::ZS_DOT, "m/s", "Body velocity")),
-    input(real(
-        "tire_deflection",
-        vr::TIRE_DEFLECTION,
-        "m",
-        "Tire deflection zu - zr from equilibrium",
-    )),
-    input(real("zu_dot", vr::ZU_DOT, "m/s", "Wheel velocity")),
-    input(real(
-        "zs",
-        vr::ZS,
-        "m",
-        "Body displacement from equilibrium",
-    )),
-    input(real("zs_ddot", vr::ZS_DDOT, "m/s2", "Body acceleration")),
-    output(
-        real(
-            "F",
-            vr::F,
-            "N",
-            "Actuator force: +F on the body, -F on the wheel",
-        ),
-        Variability::Continuous,
-        INPUTS,
-    ),
-    output(
-        real(
-            "F_demand",
-            vr::F_DEMAND,
-            "N",
-            "The law's force before the actuator model",
-        ),
-        Variability::Continuous,
-        INPUTS,
-    ),
-    Variable {
-        name: "law",
-        vr: vr::LAW,
-        description: "Control law",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: Kind::Enumeration {
-            declared_type: &LAW_TYPE,
-            start: Some(3),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "pid_measurement",
-        vr: vr::PID_MEASUREMENT,
-        description: "The measurement the PID regulates",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: Kind::Enumeration {
-            declared_type: &PID_MEASUREMENT_TYPE,
-            start: Some(2),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "semi_active",
-        vr: vr::SEMI_ACTIVE,
-        description: "Only dissipate, as a controllable damper: F*(zs_dot - zu_dot) <= 0, else 0",
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: Kind::Boolean { start: Some(false) },
-        depends_on: &[],
-    },
-    Variable {
-        name: "saturated",
-        vr: vr::SATURATED,
-        description: "The actuator's force or rate limit cut the demand",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: None,
-        kind: Kind::Boolean { start: None },
-        depends_on: INPUTS,
-    },
 ];
+
+/// The gains of the LQR design, from the running controller or designed for reading.
+const LQR_GAINS: &[V] = &[
+    V::calculated_parameter(
+        "lqr_k1",
+        "k1 designed by LQR from the vehicle and weights",
+        Kind::Real(Real::unit("N/m"), Access::read(|c| c.lqr_gain(0))),
+    ),
+    V::calculated_parameter(
+        "lqr_k2",
+        "k2 designed by LQR",
+        Kind::Real(Real::unit("N.s/m"), Access::read(|c| c.lqr_gain(1))),
+    ),
+    V::calculated_parameter(
+        "lqr_k3",
+        "k3 designed by LQR",
+        Kind::Real(Real::unit("N/m"), Access::read(|c| c.lqr_gain(2))),
+    ),
+    V::calculated_parameter(
+        "lqr_k4",
+        "k4 designed by LQR",
+        Kind::Real(Real::unit("N.s/m"), Access::read(|c| c.lqr_gain(3))),
+    ),
+];
+
+/// The measurements, bound to the staged copy the controller takes once per fmi2SetReal
+/// ([`SuspensionController::after_set`]).
+const MEASUREMENTS: &[V] = &[
+    V::input(
+        "susp_deflection",
+        "Suspension deflection zs - zu from equilibrium",
+        Kind::Real(Real::unit("m").start(0.0), field!(inputs.susp_deflection)),
+    ),
+    V::input(
+        "zs_dot",
+        "Body velocity",
+        Kind::Real(Real::unit("m/s").start(0.0), field!(inputs.zs_dot)),
+    ),
+    V::input(
+        "tire_deflection",
+        "Tire deflection zu - zr from equilibrium",
+        Kind::Real(Real::unit("m").start(0.0), field!(inputs.tire_deflection)),
+    ),
+    V::input(
+        "zu_dot",
+        "Wheel velocity",
+        Kind::Real(Real::unit("m/s").start(0.0), field!(inputs.zu_dot)),
+    ),
+    V::input(
+        "zs",
+        "Body displacement from equilibrium",
+        Kind::Real(Real::unit("m").start(0.0), field!(inputs.zs)),
+    ),
+    V::input(
+        "zs_ddot",
+        "Body acceleration",
+        Kind::Real(Real::unit("m/s2").start(0.0), field!(inputs.zs_ddot)),
+    ),
+];
+
+const OUTPUTS: &[V] = &[
+    V::output(
+        "F",
+        "Actuator force: +F on the body, -F on the wheel",
+        MEASURED,
+        Kind::Real(Real::unit("N"), Access::read(|c| c.with_outputs(|o| o.f))),
+    ),
+    V::output(
+        "F_demand",
+        "The law's force before the actuator model",
+        MEASURED,
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|c| c.with_outputs(|o| o.f_demand)),
+        ),
+    ),
+    V::output(
+        "saturated",
+        "The actuator's force or rate limit cut the demand",
+        MEASURED,
+        Kind::Boolean(
+            Boolean { start: None },
+            Access::read(|c| c.with_outputs(|o| o.saturated)),
+        ),
+    ),
+];
+
+const PARTS: &[&[V]] = &[PARAMETERS, LQR_GAINS, MEASUREMENTS, OUTPUTS];
+
+/// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
+/// (checked by a test), so the library and the FMU start from the same controller.
+pub const VARIABLES: [V; count(PARTS)] = table(PARTS);
 
 /// SuspensionController.fmu: parameters until initialisation, then the running controller.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -583,50 +382,6 @@ impl SuspensionController {
     /// The parameters as set so far.
     pub fn params(&self) -> &ControllerParams {
         &self.params
-    }
-
-    /// The parameter behind a Real value reference.
-    fn param_mut(p: &mut ControllerParams, vr: u32) -> Option<&mut f64> {
-        Some(match vr {
-            vr::K1 => &mut p.full_state.k1,
-            vr::K2 => &mut p.full_state.k2,
-            vr::K3 => &mut p.full_state.k3,
-            vr::K4 => &mut p.full_state.k4,
-            vr::KB => &mut p.kb,
-            vr::KG => &mut p.kg,
-            vr::ALPHA => &mut p.alpha,
-            vr::KP => &mut p.pid.kp,
-            vr::KI => &mut p.pid.ki,
-            vr::KD => &mut p.pid.kd,
-            vr::PID_SETPOINT => &mut p.pid.setpoint,
-            vr::PID_TF => &mut p.pid.tf,
-            vr::MS => &mut p.lqr.vehicle.ms,
-            vr::MU => &mut p.lqr.vehicle.mu,
-            vr::KS => &mut p.lqr.vehicle.ks,
-            vr::BS => &mut p.lqr.vehicle.bs,
-            vr::KT => &mut p.lqr.vehicle.kt,
-            vr::BT => &mut p.lqr.vehicle.bt,
-            vr::Q_ACC => &mut p.lqr.weights.q_acc,
-            vr::Q_SUSP => &mut p.lqr.weights.q_susp,
-            vr::Q_TIRE => &mut p.lqr.weights.q_tire,
-            vr::R => &mut p.lqr.weights.r,
-            vr::F_MAX => &mut p.actuator.f_max,
-            vr::RATE_MAX => &mut p.actuator.rate_max,
-            vr::TAU => &mut p.actuator.tau,
-            _ => return None,
-        })
-    }
-
-    fn input_mut(m: &mut Measurements, vr: u32) -> Option<&mut f64> {
-        Some(match vr {
-            vr::SUSP_DEFLECTION => &mut m.susp_deflection,
-            vr::ZS_DOT => &mut m.zs_dot,
-            vr::TIRE_DEFLECTION => &mut m.tire_deflection,
-            vr::ZU_DOT => &mut m.zu_dot,
-            vr::ZS => &mut m.zs,
-            vr::ZS_DDOT => &mut m.zs_ddot,
-            _ => return None,
-        })
     }
 
     /// The running controller, or one built from the current parameters for reads during
@@ -670,6 +425,27 @@ impl SuspensionController {
         self.params = params;
         Ok(())
     }
+
+    /// Changes a copy of the parameters and applies it whole: a running controller validates
+    /// it and refuses it, leaving everything as it was, if it does not hold.
+    fn tune(&mut self, change: impl FnOnce(&mut ControllerParams)) -> ModelResult<()> {
+        let mut params = self.params;
+        change(&mut params);
+        self.apply_params(params)
+    }
+
+    fn set_law(&mut self, value: i32) -> ModelResult<()> {
+        let law = Law::from_fmi(value)
+            .ok_or_else(|| ModelError::invalid(format!("law = {value} is not 1..=7")))?;
+        self.tune(|p| p.law = law)
+    }
+
+    fn set_pid_measurement(&mut self, value: i32) -> ModelResult<()> {
+        let measurement = PidMeasurement::from_fmi(value).ok_or_else(|| {
+            ModelError::invalid(format!("pid_measurement = {value} is not 1..=4"))
+        })?;
+        self.tune(|p| p.pid.measurement = measurement)
+    }
 }
 
 impl Model for SuspensionController {
@@ -697,110 +473,20 @@ impl Model for SuspensionController {
             tolerance: None,
         },
     };
-    const VARIABLES: &'static [Variable] = VARIABLES;
+    const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
 
-    fn get_real(&self, r: u32) -> ModelResult<f64> {
-        // The outputs and inputs first: they are what a master reads and writes at every step,
-        // and the parameters are a large copy.
-        match r {
-            vr::F => return self.with_outputs(|o| o.f),
-            vr::F_DEMAND => return self.with_outputs(|o| o.f_demand),
-            vr::LQR_K1..=vr::LQR_K4 => return self.lqr_gain((r - vr::LQR_K1) as usize),
-            _ => {}
-        }
-        let mut inputs = self.inputs;
-        if let Some(value) = Self::input_mut(&mut inputs, r) {
-            return Ok(*value);
-        }
-        let mut params = self.params;
-        Self::param_mut(&mut params, r)
-            .map(|value| *value)
-            .ok_or_else(|| ModelError::invalid(format!("no Real variable {r}")))
-    }
-
-    fn set_real(&mut self, r: u32, value: f64) -> ModelResult<()> {
-        let mut inputs = self.inputs;
-        if let Some(slot) = Self::input_mut(&mut inputs, r) {
-            *slot = value;
-            if let Some(running) = &mut self.running {
-                running
-                    .set_measurements(inputs)
-                    .map_err(ModelError::invalid)?;
-            }
-            self.inputs = inputs;
+    /// The measurements of one fmi2SetReal reach the running controller together, checked
+    /// once; a refusal (only a non-finite value, which the export layer already refuses) keeps
+    /// the measurements it had.
+    fn after_set(&mut self) -> ModelResult<()> {
+        let Some(running) = &mut self.running else {
             return Ok(());
+        };
+        if let Err(error) = running.set_measurements(self.inputs) {
+            self.inputs = *running.measurements();
+            return Err(ModelError::invalid(error));
         }
-        let mut params = self.params;
-        let slot = Self::param_mut(&mut params, r)
-            .ok_or_else(|| ModelError::invalid(format!("no Real variable {r}")))?;
-        *slot = value;
-        self.apply_params(params)
-    }
-
-    /// A master's set of the measurements: applied together, checked once.
-    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
-        let mut inputs = self.inputs;
-        for (vr, value) in vrs.iter().zip(values) {
-            match Self::input_mut(&mut inputs, *vr) {
-                Some(slot) => *slot = *value,
-                // Parameters among them: one at a time, as fmi2SetReal of each would.
-                None => {
-                    return vrs
-                        .iter()
-                        .zip(values)
-                        .try_for_each(|(vr, value)| self.set_real(*vr, *value));
-                }
-            }
-        }
-        if let Some(running) = &mut self.running {
-            running
-                .set_measurements(inputs)
-                .map_err(ModelError::invalid)?;
-        }
-        self.inputs = inputs;
         Ok(())
-    }
-
-    fn get_integer(&self, r: u32) -> ModelResult<i32> {
-        match r {
-            vr::LAW => Ok(self.params.law.fmi_value()),
-            vr::PID_MEASUREMENT => Ok(self.params.pid.measurement.fmi_value()),
-            _ => Err(ModelError::invalid(format!("no Integer variable {r}"))),
-        }
-    }
-
-    fn set_integer(&mut self, r: u32, value: i32) -> ModelResult<()> {
-        let mut params = self.params;
-        match r {
-            vr::LAW => {
-                params.law = Law::from_fmi(value)
-                    .ok_or_else(|| ModelError::invalid(format!("law = {value} is not 1..=7")))?
-            }
-            vr::PID_MEASUREMENT => {
-                params.pid.measurement = PidMeasurement::from_fmi(value).ok_or_else(|| {
-                    ModelError::invalid(format!("pid_measurement = {value} is not 1..=4"))
-                })?
-            }
-            _ => return Err(ModelError::invalid(format!("no Integer variable {r}"))),
-        }
-        self.apply_params(params)
-    }
-
-    fn get_boolean(&self, r: u32) -> ModelResult<bool> {
-        match r {
-            vr::SEMI_ACTIVE => Ok(self.params.semi_active),
-            vr::SATURATED => self.with_outputs(|o| o.saturated),
-            _ => Err(ModelError::invalid(format!("no Boolean variable {r}"))),
-        }
-    }
-
-    fn set_boolean(&mut self, r: u32, value: bool) -> ModelResult<()> {
-        if r != vr::SEMI_ACTIVE {
-            return Err(ModelError::invalid(format!("no Boolean parameter {r}")));
-        }
-        let mut params = self.params;
-        params.semi_active = value;
-        self.apply_params(params)
     }
 
     fn initialize(&mut self, _start_time: f64, log: &Log) -> ModelResult<()> {

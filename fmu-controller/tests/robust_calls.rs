@@ -3,7 +3,6 @@
 
 use fmi_export::testkit::{Poison, foreign_states, fuzz, state};
 use fmu_controller::SuspensionController;
-use fmu_controller::fmu::vr;
 
 type M = SuspensionController;
 
@@ -11,14 +10,8 @@ type M = SuspensionController;
 fn random_call_sequences_follow_the_fmi_state_table() {
     let poisons = [
         // Checked whatever the law (the LQR weights only when the LQR law is selected).
-        Poison {
-            vr: vr::KP,
-            value: f64::INFINITY,
-        },
-        Poison {
-            vr: vr::ALPHA,
-            value: 2.0,
-        },
+        Poison::named::<M>("kp", f64::INFINITY),
+        Poison::named::<M>("alpha", 2.0),
     ];
     let tally = fuzz::<M>(0..8, 13_000, &poisons, &foreign_states());
     eprintln!("{tally:?}");

@@ -1,295 +1,259 @@
-//! The plant's face as an FMU: its variables, declared once, and the [`Model`] that serves
-//! them. The physics lives in [`crate::model`].
+//! The plant's face as an FMU: its variables, each declared once with the field it is bound to,
+//! and the [`Model`] that runs them. The physics lives in [`crate::model`].
 
 use crate::model::{Input, Outputs, Params, Plant, RealOutput, StepError, Vehicle, Wrt};
 use fmi_export::logging::Category;
-use fmi_export::variables::Kind;
+use fmi_export::variables::{Access, Boolean, Kind, Real, count, table};
 use fmi_export::{
-    Capabilities, Causality, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult,
-    Variability, Variable,
+    Capabilities, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult, Variable,
+    field,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 
-/// Value references, one namespace per base type.
-pub mod vr {
-    pub const MS: u32 = 0;
-    pub const MU: u32 = 1;
-    pub const KS: u32 = 2;
-    pub const BS: u32 = 3;
-    pub const KT: u32 = 4;
-    pub const BT: u32 = 5;
-    pub const G: u32 = 6;
-    pub const ZR: u32 = 7;
-    pub const F: u32 = 8;
-    /// The first Real output; outputs follow in the order of `RealOutput::ALL`.
-    pub const FIRST_OUTPUT: u32 = 9;
-    /// Boolean references.
-    pub const TIRE_LIFTOFF: u32 = 0;
-    pub const SPRING_LIFT: u32 = 1;
-    pub const IN_CONTACT: u32 = 2;
-    pub const SPRING_SEATED: u32 = 3;
-}
-
-const fn parameter(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: Kind::Real {
-            unit,
-            min: Some(0.0),
-            max: None,
-            nominal: None,
-            start: Some(start),
-        },
-        depends_on: &[],
-    }
-}
-
-const fn input(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        description,
-        causality: Causality::Input,
-        variability: Variability::Continuous,
-        initial: None,
-        kind: Kind::Real {
-            unit,
-            min: None,
-            max: None,
-            nominal: None,
-            start: Some(0.0),
-        },
-        depends_on: &[],
-    }
-}
-
-/// The Real output `n` of `RealOutput::ALL`, with its direct feedthrough.
-const fn output(
-    n: u32,
-    name: &'static str,
-    unit: &'static str,
-    depends_on: &'static [&'static str],
-    description: &'static str,
-) -> Variable {
-    Variable {
-        name,
-        vr: vr::FIRST_OUTPUT + n,
-        description,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        initial: None,
-        kind: Kind::Real {
-            unit,
-            min: None,
-            max: None,
-            nominal: None,
-            start: None,
-        },
-        depends_on,
-    }
-}
-
-const fn boolean(
-    name: &'static str,
-    vr: u32,
-    causality: Causality,
-    start: Option<bool>,
-    depends_on: &'static [&'static str],
-    description: &'static str,
-) -> Variable {
-    let variability = match causality {
-        Causality::Output => Variability::Discrete,
-        _ => Variability::Fixed,
-    };
-    Variable {
-        name,
-        vr,
-        description,
-        causality,
-        variability,
-        initial: None,
-        kind: Kind::Boolean { start },
-        depends_on,
-    }
-}
-
-/// A road jump moves zu' at once (the tire-damper impulse), so everything that reads zu'
-/// depends on zr at the same instant, as do the tire laws.
-const ROAD: &[&str] = &["zr"];
-const ROAD_AND_FORCE: &[&str] = &["zr", "F"];
+type V = Variable<QuarterCar>;
 
 /// The default car, whose values are the parameters' start values.
 const VEHICLE: Vehicle = Vehicle::DEFAULT;
 
-/// Every variable of QuarterCar.fmu; start values equal [`Params::default`] (checked by a test).
-pub const VARIABLES: &[Variable] = &[
-    parameter("ms", vr::MS, "kg", VEHICLE.ms, "Sprung (body) mass, > 0"),
-    parameter("mu", vr::MU, "kg", VEHICLE.mu, "Unsprung (wheel) mass, > 0"),
-    parameter(
+const ZR: &str = Input::Road.name();
+const F: &str = Input::Force.name();
+
+/// A road jump moves zu' at once (the tire-damper impulse), so everything that reads zu'
+/// depends on zr at the same instant, as do the tire laws.
+const ROAD: &[&str] = &[ZR];
+const ROAD_AND_FORCE: &[&str] = &[ZR, F];
+
+const PARAMETERS: &[V] = &[
+    V::parameter(
+        "ms",
+        "Sprung (body) mass, > 0",
+        Kind::Real(
+            Real::unit("kg").start(VEHICLE.ms).min(0.0),
+            field!(params.vehicle.ms),
+        ),
+    ),
+    V::parameter(
+        "mu",
+        "Unsprung (wheel) mass, > 0",
+        Kind::Real(
+            Real::unit("kg").start(VEHICLE.mu).min(0.0),
+            field!(params.vehicle.mu),
+        ),
+    ),
+    V::parameter(
         "ks",
-        vr::KS,
-        "N/m",
-        VEHICLE.ks,
         "Suspension spring stiffness",
+        Kind::Real(
+            Real::unit("N/m").start(VEHICLE.ks).min(0.0),
+            field!(params.vehicle.ks),
+        ),
     ),
-    parameter(
+    V::parameter(
         "bs",
-        vr::BS,
-        "N.s/m",
-        VEHICLE.bs,
         "Suspension damper coefficient",
+        Kind::Real(
+            Real::unit("N.s/m").start(VEHICLE.bs).min(0.0),
+            field!(params.vehicle.bs),
+        ),
     ),
-    parameter("kt", vr::KT, "N/m", VEHICLE.kt, "Tire stiffness, > 0"),
-    parameter("bt", vr::BT, "N.s/m", VEHICLE.bt, "Tire damping"),
-    parameter(
+    V::parameter(
+        "kt",
+        "Tire stiffness, > 0",
+        Kind::Real(
+            Real::unit("N/m").start(VEHICLE.kt).min(0.0),
+            field!(params.vehicle.kt),
+        ),
+    ),
+    V::parameter(
+        "bt",
+        "Tire damping",
+        Kind::Real(
+            Real::unit("N.s/m").start(VEHICLE.bt).min(0.0),
+            field!(params.vehicle.bt),
+        ),
+    ),
+    V::parameter(
         "g",
-        vr::G,
-        "m/s2",
-        9.81,
         "Gravitational acceleration (0 allowed)",
+        Kind::Real(Real::unit("m/s2").start(9.81).min(0.0), field!(params.g)),
     ),
-    input(
-        "zr",
-        vr::ZR,
-        "m",
-        "Road height (absolute; the initial value is the equilibrium's road)",
-    ),
-    input(
-        "F",
-        vr::F,
-        "N",
-        "Actuator force: +F on the body, -F on the wheel",
-    ),
-    output(
-        0,
-        "zs",
-        "m",
-        &[],
-        "Body displacement from the static equilibrium",
-    ),
-    output(
-        1,
-        "zu",
-        "m",
-        &[],
-        "Wheel displacement from the static equilibrium",
-    ),
-    output(2, "zs_dot", "m/s", &[], "Body velocity"),
-    output(
-        3,
-        "zu_dot",
-        "m/s",
-        ROAD,
-        "Wheel velocity (a road jump applies the tire-damper impulse)",
-    ),
-    output(4, "zs_ddot", "m/s2", ROAD_AND_FORCE, "Body acceleration"),
-    output(5, "zu_ddot", "m/s2", ROAD_AND_FORCE, "Wheel acceleration"),
-    output(
-        6,
-        "susp_deflection",
-        "m",
-        &[],
-        "Suspension deflection zs - zu from equilibrium",
-    ),
-    output(
-        7,
-        "tire_deflection",
-        "m",
-        ROAD,
-        "Tire deflection zu - zr from equilibrium",
-    ),
-    output(
-        8,
-        "tire_force",
-        "N",
-        ROAD,
-        "Road force on the wheel (0 when airborne)",
-    ),
-    output(
-        9,
-        "tire_force_raw",
-        "N",
-        ROAD,
-        "Tire law kt*(zr-zu) + bt*(zr'-zu') before lift-off detection",
-    ),
-    output(
-        10,
-        "spring_force",
-        "N",
-        &[],
-        "Spring force on the body (0 when unseated)",
-    ),
-    output(
-        11,
-        "spring_force_raw",
-        "N",
-        &[],
-        "Spring law ks*(zu-zs) before lift detection",
-    ),
-    output(
-        12,
-        "damper_force",
-        "N",
-        ROAD,
-        "Damper force on the body bs*(zu'-zs')",
-    ),
-    output(
-        13,
-        "airborne_time",
-        "s",
-        &[],
-        "Time without tire contact since the start, from the event instants",
-    ),
-    boolean(
+    V::parameter(
         "tire_liftoff",
-        vr::TIRE_LIFTOFF,
-        Causality::Parameter,
-        Some(true),
-        &[],
         "The road can only push: the wheel may leave the road",
+        Kind::Boolean(Boolean { start: Some(true) }, field!(params.tire_liftoff)),
     ),
-    boolean(
+    V::parameter(
         "spring_lift",
-        vr::SPRING_LIFT,
-        Causality::Parameter,
-        Some(true),
-        &[],
         "The spring can only push: it may leave its seat",
-    ),
-    boolean(
-        "in_contact",
-        vr::IN_CONTACT,
-        Causality::Output,
-        None,
-        ROAD,
-        "The tire touches the road",
-    ),
-    boolean(
-        "spring_seated",
-        vr::SPRING_SEATED,
-        Causality::Output,
-        None,
-        &[],
-        "The spring sits on its seat",
+        Kind::Boolean(Boolean { start: Some(true) }, field!(params.spring_lift)),
     ),
 ];
+
+const INPUTS: &[V] = &[
+    V::input(
+        ZR,
+        "Road height (absolute; the initial value is the equilibrium's road)",
+        Kind::Real(
+            Real::unit("m").start(0.0),
+            Access::read_write(|q| Ok(q.zr), |q, zr| q.set_input(Input::Road, zr)),
+        ),
+    ),
+    V::input(
+        F,
+        "Actuator force: +F on the body, -F on the wheel",
+        Kind::Real(
+            Real::unit("N").start(0.0),
+            Access::read_write(|q| Ok(q.force), |q, f| q.set_input(Input::Force, f)),
+        ),
+    ),
+];
+
+const OUTPUTS: &[V] = &[
+    V::output(
+        RealOutput::Zs.name(),
+        "Body displacement from the static equilibrium",
+        &[],
+        Kind::Real(Real::unit("m"), Access::read(|q| q.output(RealOutput::Zs))),
+    ),
+    V::output(
+        RealOutput::Zu.name(),
+        "Wheel displacement from the static equilibrium",
+        &[],
+        Kind::Real(Real::unit("m"), Access::read(|q| q.output(RealOutput::Zu))),
+    ),
+    V::output(
+        RealOutput::ZsDot.name(),
+        "Body velocity",
+        &[],
+        Kind::Real(
+            Real::unit("m/s"),
+            Access::read(|q| q.output(RealOutput::ZsDot)),
+        ),
+    ),
+    V::output(
+        RealOutput::ZuDot.name(),
+        "Wheel velocity (a road jump applies the tire-damper impulse)",
+        ROAD,
+        Kind::Real(
+            Real::unit("m/s"),
+            Access::read(|q| q.output(RealOutput::ZuDot)),
+        ),
+    ),
+    V::output(
+        RealOutput::ZsDdot.name(),
+        "Body acceleration",
+        ROAD_AND_FORCE,
+        Kind::Real(
+            Real::unit("m/s2"),
+            Access::read(|q| q.output(RealOutput::ZsDdot)),
+        ),
+    ),
+    V::output(
+        RealOutput::ZuDdot.name(),
+        "Wheel acceleration",
+        ROAD_AND_FORCE,
+        Kind::Real(
+            Real::unit("m/s2"),
+            Access::read(|q| q.output(RealOutput::ZuDdot)),
+        ),
+    ),
+    V::output(
+        RealOutput::SuspDeflection.name(),
+        "Suspension deflection zs - zu from equilibrium",
+        &[],
+        Kind::Real(
+            Real::unit("m"),
+            Access::read(|q| q.output(RealOutput::SuspDeflection)),
+        ),
+    ),
+    V::output(
+        RealOutput::TireDeflection.name(),
+        "Tire deflection zu - zr from equilibrium",
+        ROAD,
+        Kind::Real(
+            Real::unit("m"),
+            Access::read(|q| q.output(RealOutput::TireDeflection)),
+        ),
+    ),
+    V::output(
+        RealOutput::TireForce.name(),
+        "Road force on the wheel (0 when airborne)",
+        ROAD,
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::TireForce)),
+        ),
+    ),
+    V::output(
+        RealOutput::TireForceRaw.name(),
+        "Tire law kt*(zr-zu) + bt*(zr'-zu') before lift-off detection",
+        ROAD,
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::TireForceRaw)),
+        ),
+    ),
+    V::output(
+        RealOutput::SpringForce.name(),
+        "Spring force on the body (0 when unseated)",
+        &[],
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::SpringForce)),
+        ),
+    ),
+    V::output(
+        RealOutput::SpringForceRaw.name(),
+        "Spring law ks*(zu-zs) before lift detection",
+        &[],
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::SpringForceRaw)),
+        ),
+    ),
+    V::output(
+        RealOutput::DamperForce.name(),
+        "Damper force on the body bs*(zu'-zs')",
+        ROAD,
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::DamperForce)),
+        ),
+    ),
+    V::output(
+        RealOutput::AirborneTime.name(),
+        "Time without tire contact since the start, from the event instants",
+        &[],
+        Kind::Real(
+            Real::unit("s"),
+            Access::read(|q| q.output(RealOutput::AirborneTime)),
+        ),
+    ),
+    V::output(
+        "in_contact",
+        "The tire touches the road",
+        ROAD,
+        Kind::Boolean(
+            Boolean { start: None },
+            Access::read(|q| Ok(q.outputs()?.in_contact)),
+        ),
+    ),
+    V::output(
+        "spring_seated",
+        "The spring sits on its seat",
+        &[],
+        Kind::Boolean(
+            Boolean { start: None },
+            Access::read(|q| Ok(q.outputs()?.spring_seated)),
+        ),
+    ),
+];
+
+const PARTS: &[&[V]] = &[PARAMETERS, INPUTS, OUTPUTS];
+
+/// Every variable of QuarterCar.fmu; start values equal [`Params::default`] (checked by a test).
+pub const VARIABLES: [V; count(PARTS)] = table(PARTS);
 
 /// QuarterCar.fmu: parameters and inputs until initialisation, then the running plant.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -329,11 +293,6 @@ impl Running {
     }
 }
 
-fn real_output(r: u32) -> Option<RealOutput> {
-    let n = r.checked_sub(vr::FIRST_OUTPUT)?;
-    RealOutput::ALL.get(n as usize).copied()
-}
-
 impl QuarterCar {
     /// The parameters as set so far.
     pub fn params(&self) -> &Params {
@@ -345,17 +304,32 @@ impl QuarterCar {
         self.running.as_ref().map(|r| &r.plant)
     }
 
-    fn param_mut(p: &mut Params, r: u32) -> Option<&mut f64> {
-        Some(match r {
-            vr::MS => &mut p.vehicle.ms,
-            vr::MU => &mut p.vehicle.mu,
-            vr::KS => &mut p.vehicle.ks,
-            vr::BS => &mut p.vehicle.bs,
-            vr::KT => &mut p.vehicle.kt,
-            vr::BT => &mut p.vehicle.bt,
-            vr::G => &mut p.g,
-            _ => return None,
-        })
+    /// Sets an input: on the running plant (whose outputs then change), and as the value
+    /// initialisation starts from.
+    fn set_input(&mut self, input: Input, value: f64) -> ModelResult<()> {
+        if let Some(running) = &mut self.running {
+            match input {
+                Input::Road => running.plant.set_road(value),
+                Input::Force => running.plant.set_force(value),
+            }
+            .map_err(ModelError::invalid)?;
+            running.forget_outputs();
+        }
+        match input {
+            Input::Road => self.zr = value,
+            Input::Force => self.force = value,
+        }
+        Ok(())
+    }
+
+    /// One Real output: in place from the running plant's evaluation, the read a master makes
+    /// at every step; inlined into each output's binding.
+    #[inline]
+    fn output(&self, output: RealOutput) -> ModelResult<f64> {
+        match &self.running {
+            Some(running) => Ok(running.outputs().get(output)),
+            None => Ok(self.outputs_at_rest()?.get(output)),
+        }
     }
 
     /// A plant at rest on the current road, for outputs read during initialisation.
@@ -407,81 +381,7 @@ impl Model for QuarterCar {
             tolerance: None,
         },
     };
-    const VARIABLES: &'static [Variable] = VARIABLES;
-
-    fn get_real(&self, r: u32) -> ModelResult<f64> {
-        // Outputs first, read in place: they are what a master reads at every step.
-        if let (Some(output), Some(running)) = (real_output(r), &self.running) {
-            return Ok(running.outputs().get(output));
-        }
-        let mut params = self.params.clone();
-        if let Some(value) = Self::param_mut(&mut params, r) {
-            return Ok(*value);
-        }
-        match r {
-            vr::ZR => Ok(self.zr),
-            vr::F => Ok(self.force),
-            _ => {
-                let output = real_output(r)
-                    .ok_or_else(|| ModelError::invalid(format!("no Real variable {r}")))?;
-                Ok(self.outputs()?.get(output))
-            }
-        }
-    }
-
-    /// A master's read of a running plant's outputs, all from one evaluation.
-    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            *slot = match (real_output(*vr), &self.running) {
-                (Some(output), Some(running)) => running.outputs().get(output),
-                _ => self.get_real(*vr)?,
-            };
-        }
-        Ok(())
-    }
-
-    fn set_real(&mut self, r: u32, value: f64) -> ModelResult<()> {
-        if let Some(slot) = Self::param_mut(&mut self.params, r) {
-            *slot = value;
-            return Ok(());
-        }
-        if let Some(running) = &mut self.running {
-            match r {
-                vr::ZR => running.plant.set_road(value).map_err(ModelError::invalid)?,
-                vr::F => running
-                    .plant
-                    .set_force(value)
-                    .map_err(ModelError::invalid)?,
-                _ => return Err(ModelError::invalid(format!("no Real input {r}"))),
-            }
-            running.forget_outputs();
-        }
-        match r {
-            vr::ZR => self.zr = value,
-            vr::F => self.force = value,
-            _ => return Err(ModelError::invalid(format!("no Real input {r}"))),
-        }
-        Ok(())
-    }
-
-    fn get_boolean(&self, r: u32) -> ModelResult<bool> {
-        match r {
-            vr::TIRE_LIFTOFF => Ok(self.params.tire_liftoff),
-            vr::SPRING_LIFT => Ok(self.params.spring_lift),
-            vr::IN_CONTACT => Ok(self.outputs()?.in_contact),
-            vr::SPRING_SEATED => Ok(self.outputs()?.spring_seated),
-            _ => Err(ModelError::invalid(format!("no Boolean variable {r}"))),
-        }
-    }
-
-    fn set_boolean(&mut self, r: u32, value: bool) -> ModelResult<()> {
-        match r {
-            vr::TIRE_LIFTOFF => self.params.tire_liftoff = value,
-            vr::SPRING_LIFT => self.params.spring_lift = value,
-            _ => return Err(ModelError::invalid(format!("no Boolean parameter {r}"))),
-        }
-        Ok(())
-    }
+    const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
 
     fn initialize(&mut self, start_time: f64, log: &Log) -> ModelResult<()> {
         let mut plant =
@@ -520,17 +420,14 @@ impl Model for QuarterCar {
         }
     }
 
-    fn set_input_derivative(&mut self, r: u32, order: i32, value: f64) -> ModelResult<()> {
+    fn set_input_derivative(&mut self, input: &V, order: i32, value: f64) -> ModelResult<()> {
         let running = self.running.as_mut().ok_or_else(|| {
             ModelError::invalid(
                 "input derivatives are set at communication points, after initialisation",
             )
         })?;
-        let input = match r {
-            vr::ZR => Input::Road,
-            vr::F => Input::Force,
-            _ => return Err(ModelError::invalid(format!("no Real input {r}"))),
-        };
+        let input = Input::from_name(input.name)
+            .ok_or_else(|| ModelError::invalid(format!("{} is not an input", input.name)))?;
         let order = u32::try_from(order).map_err(ModelError::invalid)?;
         running
             .plant
@@ -540,18 +437,12 @@ impl Model for QuarterCar {
         Ok(())
     }
 
-    fn partial_derivative(&self, unknown: u32, known: u32) -> ModelResult<f64> {
-        let output = real_output(unknown)
-            .ok_or_else(|| ModelError::invalid(format!("variable {unknown} is not an output")))?;
-        let wrt = match known {
-            vr::ZR => Wrt::Road,
-            vr::F => Wrt::Force,
-            _ => {
-                return Err(ModelError::invalid(format!(
-                    "variable {known} is not an input"
-                )));
-            }
-        };
+    fn partial_derivative(&self, unknown: &V, known: &V) -> ModelResult<f64> {
+        let output = RealOutput::from_name(unknown.name)
+            .ok_or_else(|| ModelError::invalid(format!("{} is not an output", unknown.name)))?;
+        let wrt = Input::from_name(known.name)
+            .map(Wrt::from)
+            .ok_or_else(|| ModelError::invalid(format!("{} is not an input", known.name)))?;
         match &self.running {
             Some(running) => Ok(running.plant.partial(output, wrt)),
             None => Ok(self.at_rest()?.partial(output, wrt)),

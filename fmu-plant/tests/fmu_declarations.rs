@@ -1,10 +1,14 @@
 //! The FMU's variable table against the library defaults and the FMI rules.
 
+// Test helpers outside #[test] functions may fail loudly too.
+#![allow(clippy::unwrap_used)]
+
+use fmi_export::instance::Instance;
 use fmi_export::modeldesc;
-use fmi_export::variables::Kind;
-use fmi_export::{Model, model_description_xml};
+use fmi_export::variables::{BaseType, Causality, Kind};
+use fmi_export::{Log, Model, model_description_xml};
 use fmu_plant::QuarterCar;
-use fmu_plant::model::{Params, RealOutput};
+use fmu_plant::model::{Params, Plant, RealOutput};
 
 #[test]
 fn the_generated_model_description_passes_validation_and_reads_back() {
@@ -24,50 +28,60 @@ fn the_generated_model_description_passes_validation_and_reads_back() {
     );
 }
 
-/// The export layer applies the table's start values through the setters; the result must be
+fn instance() -> Instance<QuarterCar> {
+    let guid = fmi_export::guid::<QuarterCar>();
+    Instance::new("plant", true, &guid, None, Log::detached())
+        .map_err(|(_, message)| message)
+        .unwrap()
+}
+
+/// The export layer applies the table's start values through the bindings; the result must be
 /// the plant a library user gets from `Params::default()`.
 #[test]
 fn declared_start_values_are_the_library_defaults() {
-    let mut model = QuarterCar::default();
-    for v in QuarterCar::VARIABLES {
-        match v.kind {
-            Kind::Real { start: Some(s), .. } => model.set_real(v.vr, s).unwrap(),
-            Kind::Boolean { start: Some(s) } => model.set_boolean(v.vr, s).unwrap(),
-            _ => {}
-        }
-    }
-    assert_eq!(*model.params(), Params::default());
+    assert_eq!(*instance().core.model.params(), Params::default());
 }
 
-/// The table's output names follow `RealOutput::ALL`, which is what `get_real` serves.
+/// Every Real output, in the library's order, serves the library's value of its name: the
+/// binding reads the output the name says, from the plant's own evaluation.
 #[test]
-fn output_value_references_follow_the_library_order() {
-    let names = [
-        "zs",
-        "zu",
-        "zs_dot",
-        "zu_dot",
-        "zs_ddot",
-        "zu_ddot",
-        "susp_deflection",
-        "tire_deflection",
-        "tire_force",
-        "tire_force_raw",
-        "spring_force",
-        "spring_force_raw",
-        "damper_force",
-        "airborne_time",
-    ];
-    for (n, name) in names.iter().enumerate() {
-        let v = QuarterCar::VARIABLES
-            .iter()
-            .find(|v| v.name == *name)
-            .unwrap();
-        assert_eq!(v.vr, fmu_plant::fmu::vr::FIRST_OUTPUT + n as u32, "{name}");
-        assert_eq!(
-            format!("{:?}", RealOutput::ALL[n]).to_lowercase(),
-            name.replace('_', ""),
-            "{name}"
-        );
+fn each_real_output_reads_the_library_output_of_its_name() {
+    let mut fmu = instance();
+    fmu.setup_experiment(0.0, None).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    let zr = QuarterCar::VARIABLES
+        .iter()
+        .find(|v| v.name == "zr")
+        .unwrap();
+    fmu.set_real(&[zr.vr], &[0.05]).unwrap();
+    fmu.do_step(0.0, 0.01).unwrap();
+    let mut plant = Plant::new(Params::default(), 0.0).unwrap();
+    plant.set_road(0.05).unwrap();
+    plant.step(0.01).unwrap();
+    let expected = plant.outputs();
+    let outputs: Vec<_> = QuarterCar::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.kind.base_type() == BaseType::Real)
+        .collect();
+    let names: Vec<&str> = outputs.iter().map(|v| v.name).collect();
+    let library: Vec<&str> = RealOutput::ALL.iter().map(|o| o.name()).collect();
+    assert_eq!(names, library);
+    for (v, output) in outputs.iter().zip(RealOutput::ALL) {
+        let Kind::Real(_, access) = v.kind else {
+            unreachable!()
+        };
+        let got = (access.get)(&fmu.core.model).unwrap();
+        assert_eq!(got.to_bits(), expected.get(output).to_bits(), "{}", v.name);
+    }
+}
+
+/// What the state machine lets a caller set, the binding takes; what it never does, the
+/// binding has no setter for.
+#[test]
+fn settable_variables_and_setters_agree() {
+    for v in QuarterCar::VARIABLES {
+        let settable = v.causality == Causality::Parameter || v.causality == Causality::Input;
+        assert_eq!(v.kind.is_settable(), settable, "{}", v.name);
     }
 }

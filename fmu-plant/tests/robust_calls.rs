@@ -4,19 +4,12 @@
 
 use fmi_export::testkit::{Poison, foreign_states, fuzz};
 use fmu_plant::QuarterCar;
-use fmu_plant::fmu::vr;
 
 #[test]
 fn random_call_sequences_follow_the_fmi_state_table() {
     let poisons = [
-        Poison {
-            vr: vr::MS,
-            value: -300.0,
-        },
-        Poison {
-            vr: vr::KT,
-            value: 0.0,
-        },
+        Poison::named::<QuarterCar>("ms", -300.0),
+        Poison::named::<QuarterCar>("kt", 0.0),
     ];
     let tally = fuzz::<QuarterCar>(0..8, 13_000, &poisons, &foreign_states());
     eprintln!("{tally:?}");

@@ -13,7 +13,7 @@ use super::table::{Table, good_real};
 use crate::abi::*;
 use crate::exports as x;
 use crate::state_machine::Call;
-use crate::{BaseType, Causality, Kind, Model, Variable};
+use crate::{BaseType, Causality, Enumeration, Integer, Kind, Model, Real, Variable};
 use std::marker::PhantomData;
 
 /// A parameter value initialization must refuse (e.g. a negative mass), per FMU.
@@ -21,6 +21,20 @@ use std::marker::PhantomData;
 pub struct Poison {
     pub vr: u32,
     pub value: f64,
+}
+
+impl Poison {
+    /// `value` for the Real parameter `name` of `M`.
+    pub fn named<M: Model>(name: &str, value: f64) -> Self {
+        let variable = M::VARIABLES
+            .iter()
+            .find(|v| v.name == name && v.kind.base_type() == BaseType::Real)
+            .unwrap_or_else(|| panic!("{name} is no Real variable"));
+        Poison {
+            vr: variable.vr,
+            value,
+        }
+    }
 }
 
 /// Counts of what was exercised, to show the test covered what it claims.
@@ -43,7 +57,7 @@ pub struct Driver<M: Model> {
     serialized: Vec<(Vec<u8>, Shadow)>,
     freed_states: Vec<fmi2FMUstate>,
     foreign: Vec<Vec<u8>>,
-    table: Table,
+    table: Table<M>,
     poisons: Vec<Poison>,
     pub tally: Tally,
     rng: Rng,
@@ -65,7 +79,7 @@ impl<M: Model> Driver<M> {
             serialized: Vec::new(),
             freed_states: Vec::new(),
             foreign,
-            table: Table::of::<M>(),
+            table: Table::of(),
             poisons: poisons.to_vec(),
             tally: Tally::default(),
             rng: Rng::new(seed),
@@ -348,11 +362,11 @@ impl<M: Model> Driver<M> {
         }
     }
 
-    fn set_good(&mut self, v: &'static Variable) {
+    fn set_good(&mut self, v: &'static Variable<M>) {
         let c = self.c;
         let vr = v.vr;
         let status = match v.kind {
-            Kind::Real { .. } => {
+            Kind::Real(..) => {
                 let value = good_real(v, &mut self.rng);
                 // SAFETY: one reference, one value.
                 self.legal(
@@ -362,7 +376,8 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_real::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => {
+            Kind::Integer(Integer { start, .. }, _)
+            | Kind::Enumeration(Enumeration { start, .. }, _) => {
                 let value = start.unwrap_or(1);
                 // SAFETY: one reference, one value.
                 self.legal(
@@ -372,7 +387,7 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_integer::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::Boolean { .. } => {
+            Kind::Boolean(..) => {
                 let value = fmi2Boolean::from(self.rng.chance(0.5));
                 // SAFETY: one reference, one value.
                 self.legal(
@@ -382,7 +397,7 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_boolean::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::String { .. } => {
+            Kind::String(..) => {
                 let value = c"text".as_ptr();
                 // SAFETY: one reference, one valid C string.
                 self.legal(
@@ -401,13 +416,13 @@ impl<M: Model> Driver<M> {
     /// An output, a local or (while stepping) a fixed parameter: never settable now.
     fn set_unsettable(&mut self, state: S) {
         let c = self.c;
-        let mut candidates: Vec<&'static Variable> = self.table.never.clone();
+        let mut candidates: Vec<&'static Variable<M>> = self.table.never.clone();
         if state == S::StepComplete {
             candidates.extend(
                 self.table
                     .initial
                     .iter()
-                    .filter(|v| !self.table.running.contains(v)),
+                    .filter(|v| !self.table.running.iter().any(|r| std::ptr::eq(*r, **v))),
             );
         }
         let candidates: Vec<_> = candidates
@@ -427,11 +442,11 @@ impl<M: Model> Driver<M> {
     }
 
     /// NaN, an infinite input, a value outside the declared range, an unknown reference.
-    fn set_bad_value(&mut self, v: &'static Variable) {
+    fn set_bad_value(&mut self, v: &'static Variable<M>) {
         let c = self.c;
         let wrong_state = !allowed(self.shadow.state, Call::Set);
         match v.kind {
-            Kind::Real { min, max, .. } => {
+            Kind::Real(Real { min, max, .. }, _) => {
                 let mut bad = vec![f64::NAN];
                 if v.causality == Causality::Input {
                     bad.extend([f64::INFINITY, f64::NEG_INFINITY]);
@@ -454,11 +469,11 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_real::<M>(c, vrs.as_ptr(), 2, values.as_ptr()) },
                 );
             }
-            Kind::Integer { .. } | Kind::Enumeration { .. } => {
+            Kind::Integer(..) | Kind::Enumeration(..) => {
                 let value = match v.kind {
-                    Kind::Integer { max: Some(m), .. } if m < i32::MAX => m + 1,
-                    Kind::Integer { min: Some(m), .. } if m > i32::MIN => m - 1,
-                    Kind::Enumeration { .. } => [0, -7, i32::MAX][self.rng.below(3)],
+                    Kind::Integer(Integer { max: Some(m), .. }, _) if m < i32::MAX => m + 1,
+                    Kind::Integer(Integer { min: Some(m), .. }, _) if m > i32::MIN => m - 1,
+                    Kind::Enumeration(..) => [0, -7, i32::MAX][self.rng.below(3)],
                     _ => return,
                 };
                 let vr = v.vr;

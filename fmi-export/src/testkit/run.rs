@@ -44,7 +44,7 @@ pub fn instantiate<M: Model>(name: &str) -> fmi2Component {
 /// A fixed legal run (initialize, then steps with a pattern of input values), returning the
 /// bits of every Real output after each step: the fingerprint of "behaves as a new instance".
 pub fn reference_run<M: Model>(c: fmi2Component, steps: usize) -> Vec<u64> {
-    let table = Table::of::<M>();
+    let table = Table::<M>::of();
     let ok = |status: fmi2Status, what: &str| assert_eq!(status, OK, "{what}");
     let mut bits = Vec::new();
     // SAFETY: `c` is a live component in the Instantiated state; arrays match their lengths.

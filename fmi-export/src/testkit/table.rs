@@ -2,25 +2,25 @@
 //! and the values a correct importer would set.
 
 use super::rng::Rng;
-use crate::{BaseType, Causality, Kind, Model, Variability, Variable};
+use crate::{BaseType, Causality, Kind, Model, Real, Variability, Variable};
 
 /// The variables of `M`, sorted by what a caller may do with them.
-pub(super) struct Table {
-    pub(super) all: Vec<&'static Variable>,
+pub(super) struct Table<M: 'static> {
+    pub(super) all: Vec<&'static Variable<M>>,
     /// Settable before initialization ends: parameters (fixed or tunable) and inputs.
-    pub(super) initial: Vec<&'static Variable>,
+    pub(super) initial: Vec<&'static Variable<M>>,
     /// Settable while stepping: inputs and tunable parameters.
-    pub(super) running: Vec<&'static Variable>,
+    pub(super) running: Vec<&'static Variable<M>>,
     /// Never settable: outputs, locals, calculated parameters, constants.
-    pub(super) never: Vec<&'static Variable>,
+    pub(super) never: Vec<&'static Variable<M>>,
     pub(super) outputs: Vec<u32>,
     pub(super) inputs: Vec<u32>,
 }
 
-impl Table {
-    pub(super) fn of<M: Model>() -> Self {
+impl<M: Model> Table<M> {
+    pub(super) fn of() -> Self {
         let all: Vec<_> = M::VARIABLES.iter().collect();
-        let is_param = |v: &Variable| {
+        let is_param = |v: &Variable<M>| {
             v.causality == Causality::Parameter
                 && matches!(v.variability, Variability::Fixed | Variability::Tunable)
         };
@@ -86,10 +86,13 @@ impl Table {
 }
 
 /// A value a correct importer might set: near the start value, inside the declared range.
-pub(super) fn good_real(v: &Variable, rng: &mut Rng) -> f64 {
-    let Kind::Real {
-        min, max, start, ..
-    } = v.kind
+pub(super) fn good_real<M>(v: &Variable<M>, rng: &mut Rng) -> f64 {
+    let Kind::Real(
+        Real {
+            min, max, start, ..
+        },
+        _,
+    ) = v.kind
     else {
         return 0.0;
     };

@@ -6,7 +6,7 @@ use super::run::instantiate;
 use crate::abi::*;
 use crate::exports as x;
 use crate::state_machine::Call;
-use crate::{Causality, Kind, Model, Variability, Variable};
+use crate::{Causality, Kind, Model, Real, Variability};
 use std::marker::PhantomData;
 
 const OK: fmi2Status = fmi2Status::OK;
@@ -30,15 +30,17 @@ impl<M: Model> Run<M> {
     fn new(seed: u64) -> Self {
         let c = instantiate::<M>(&format!("instance{seed}"));
         let mut rng = Rng::new(seed);
-        let real = |v: &&Variable| matches!(v.kind, Kind::Real { .. });
         // A few fixed parameters a little off their defaults, different for each instance.
-        for v in M::VARIABLES.iter().filter(real) {
-            let Kind::Real {
-                start: Some(start),
-                min,
-                max,
-                ..
-            } = v.kind
+        for v in M::VARIABLES {
+            let Kind::Real(
+                Real {
+                    start: Some(start),
+                    min,
+                    max,
+                    ..
+                },
+                _,
+            ) = v.kind
             else {
                 continue;
             };
@@ -64,7 +66,7 @@ impl<M: Model> Run<M> {
         let vrs = |causality: Causality| {
             M::VARIABLES
                 .iter()
-                .filter(|v| v.causality == causality && matches!(v.kind, Kind::Real { .. }))
+                .filter(|v| v.causality == causality && matches!(v.kind, Kind::Real(..)))
                 .map(|v| v.vr)
                 .collect()
         };

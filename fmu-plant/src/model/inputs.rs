@@ -13,12 +13,20 @@ pub enum Input {
 }
 
 impl Input {
+    /// Both inputs.
+    pub const ALL: [Input; 2] = [Input::Road, Input::Force];
+
     /// The variable name used in errors and in the model description.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Input::Road => "zr",
             Input::Force => "F",
         }
+    }
+
+    /// The input of this name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|input| input.name() == name)
     }
 }
 

@@ -8,6 +8,7 @@ use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::events::{Switch, SwitchRows};
+use super::inputs::Input;
 use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode, N_AUG};
 use super::params::Params;
 
@@ -110,6 +111,33 @@ impl RealOutput {
     ];
 }
 
+impl RealOutput {
+    /// The name of the output, as the field of [`Outputs`] and the variable of the FMU.
+    pub const fn name(self) -> &'static str {
+        match self {
+            RealOutput::Zs => "zs",
+            RealOutput::Zu => "zu",
+            RealOutput::ZsDot => "zs_dot",
+            RealOutput::ZuDot => "zu_dot",
+            RealOutput::ZsDdot => "zs_ddot",
+            RealOutput::ZuDdot => "zu_ddot",
+            RealOutput::SuspDeflection => "susp_deflection",
+            RealOutput::TireDeflection => "tire_deflection",
+            RealOutput::TireForce => "tire_force",
+            RealOutput::TireForceRaw => "tire_force_raw",
+            RealOutput::SpringForce => "spring_force",
+            RealOutput::SpringForceRaw => "spring_force_raw",
+            RealOutput::DamperForce => "damper_force",
+            RealOutput::AirborneTime => "airborne_time",
+        }
+    }
+
+    /// The output of this name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|output| output.name() == name)
+    }
+}
+
 impl Outputs {
     /// The value of one real output.
     pub fn get(&self, output: RealOutput) -> f64 {
@@ -148,6 +176,15 @@ pub enum Wrt {
     ZsDot,
     /// Wheel velocity.
     ZuDot,
+}
+
+impl From<Input> for Wrt {
+    fn from(input: Input) -> Self {
+        match input {
+            Input::Road => Wrt::Road,
+            Input::Force => Wrt::Force,
+        }
+    }
 }
 
 impl Wrt {
