@@ -32,5 +32,5 @@ pub use access::Access;
 pub use attributes::{Boolean, Enumeration, EnumerationItem, EnumerationType, Integer, Real, Text};
 pub use kind::{BaseType, Kind};
 pub use modeldesc::{Causality, Initial, Variability};
-pub use table::{count, table};
+pub use table::{concat, count, table};
 pub use variable::{SetPhase, Variable};

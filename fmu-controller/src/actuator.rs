@@ -40,13 +40,18 @@ pub struct Actuator {
     pub tau: f64,
 }
 
+impl Actuator {
+    /// The ideal actuator: no force limit, no rate limit, no lag.
+    pub const DEFAULT: Actuator = Actuator {
+        f_max: f64::INFINITY,
+        rate_max: f64::INFINITY,
+        tau: 0.0,
+    };
+}
+
 impl Default for Actuator {
     fn default() -> Self {
-        Self {
-            f_max: f64::INFINITY,
-            rate_max: f64::INFINITY,
-            tau: 0.0,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -10,18 +10,19 @@
 //! Semi-active clipping acts on the law's demand, before the actuator: with a lag the delivered
 //! force follows the clipped demand with that lag, as a real damper valve does.
 
-mod error;
 mod params;
 
 use serde::{Deserialize, Serialize};
 
-pub use error::{ConfigError, StateError, StepError};
-pub use params::{ControllerParams, LqrParams};
+pub use crate::error::{ConfigError, StateError, StepError};
+pub use params::ControllerParams;
 
 use crate::actuator::{ActuatorSample, ActuatorState};
-use crate::laws::{self, InputError, Law, Measurements};
+use crate::laws::pid::{self, PidSample, PidState};
+use crate::laws::{Law, Sample};
 use crate::lqr::design_lqr;
-use crate::pid::{self, PidSample, PidState};
+use crate::measurements::{InputError, Measurements};
+use crate::semi_active;
 
 /// What the controller shows at a communication point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,9 +132,8 @@ impl Controller {
     fn configure(params: &ControllerParams) -> Result<Option<[f64; 4]>, ConfigError> {
         params.validate()?;
         if params.law == Law::Lqr {
-            Ok(Some(
-                design_lqr(&params.lqr.vehicle, &params.lqr.weights)?.k,
-            ))
+            let lqr = &params.laws.lqr;
+            Ok(Some(design_lqr(&lqr.vehicle, &lqr.weights)?.k))
         } else {
             Ok(None)
         }
@@ -145,7 +145,7 @@ impl Controller {
     pub fn set_params(&mut self, params: ControllerParams) -> Result<(), ConfigError> {
         let lqr_gains = Self::configure(&params)?;
         let pid_entered = params.law == Law::Pid && self.params.law != Law::Pid;
-        if pid_entered || params.pid.measurement != self.params.pid.measurement {
+        if pid_entered || params.laws.pid.measurement != self.params.laws.pid.measurement {
             self.pid = PidState::default();
         }
         self.params = params;
@@ -215,21 +215,17 @@ impl Controller {
         let p = &self.params;
         let m = &self.inputs;
         let pid = (p.law == Law::Pid).then(|| {
-            let y = p.pid.measurement.select(m);
-            pid::sample(&p.pid, p.actuator.f_max, &self.pid, y, self.h_prev)
+            let y = p.laws.pid.measurement.select(m);
+            pid::sample(&p.laws.pid, p.actuator.f_max, &self.pid, y, self.h_prev)
         });
-        let law_force = match p.law {
-            Law::Passive => 0.0,
-            Law::FullState => laws::full_state(p.full_state.to_array(), m),
-            Law::Skyhook => laws::skyhook(p.kb, m),
-            // The raw PID output is the demand; the actuator applies the same f_max clamp as the PID.
-            Law::Pid => pid.map_or(0.0, |s| s.unclamped),
-            Law::Groundhook => laws::groundhook(p.kg, m),
-            Law::Hybrid => laws::hybrid(p.alpha, p.kb, p.kg, m),
-            Law::Lqr => self.lqr_gains.map_or(0.0, |k| laws::full_state(k, m)),
-        };
+        let law_force = p.law.force(&Sample {
+            laws: &p.laws,
+            measurements: m,
+            pid_output: pid.map(|s| s.unclamped),
+            lqr_gains: self.lqr_gains,
+        });
         let f_demand = if p.semi_active {
-            laws::semi_active(law_force, m)
+            semi_active::clip(law_force, m)
         } else {
             law_force
         };

@@ -1,12 +1,14 @@
-//! The controller's face as an FMU: its variables, declared once, and the [`Model`] that serves
-//! them. The control itself lives in [`crate::controller`].
+//! The controller's face as an FMU: its variables, each declared once with the field it is bound
+//! to, and the [`Model`] that runs them. Each law declares its own parameters in its module
+//! ([`crate::laws`]); the control itself lives in [`crate::controller`].
 
+use crate::actuator::Actuator;
 use crate::controller::{Controller, ControllerParams};
-use crate::laws::{Law, Measurements};
-use crate::lqr::{Vehicle, design_lqr};
-use crate::pid::PidMeasurement;
+use crate::laws::{Has, Law, LawParams, LawVariables, Tunes};
+use crate::lqr::design_lqr;
+use crate::measurements::Measurements;
 use fmi_export::variables::{
-    Access, Boolean, Enumeration, EnumerationItem, EnumerationType, Kind, Real, count, table,
+    Access, Boolean, Enumeration, EnumerationType, Kind, Real, concat, count, table,
 };
 use fmi_export::{
     Capabilities, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult, Variable,
@@ -16,49 +18,11 @@ use serde::{Deserialize, Serialize};
 
 type V = Variable<SuspensionController>;
 
-const fn item(name: &'static str, value: i32, description: &'static str) -> EnumerationItem {
-    EnumerationItem {
-        name,
-        value,
-        description,
-    }
-}
-
-pub static LAW_TYPE: EnumerationType = EnumerationType {
+/// The `law` parameter's type: one item per registered law ([`Law::ITEMS`]).
+pub const LAW_TYPE: EnumerationType = EnumerationType {
     name: "ControlLaw",
     description: "The control law that computes the actuator force",
-    items: &[
-        item("passive", 1, "F = 0"),
-        item(
-            "full_state",
-            2,
-            "F = k1*(zs-zu) + k2*zs' + k3*(zu-zr) + k4*zu' (thesis eq. 2-17)",
-        ),
-        item("skyhook", 3, "F = kb*zs' (thesis eq. 2-18)"),
-        item(
-            "pid",
-            4,
-            "PID on pid_measurement, derivative on the measurement, anti-windup",
-        ),
-        item("groundhook", 5, "F = -kg*zu'"),
-        item("hybrid", 6, "alpha*skyhook + (1-alpha)*groundhook"),
-        item(
-            "lqr",
-            7,
-            "full-state law with gains designed by LQR at initialisation",
-        ),
-    ],
-};
-
-pub static PID_MEASUREMENT_TYPE: EnumerationType = EnumerationType {
-    name: "PidMeasurement",
-    description: "The signal the PID regulates",
-    items: &[
-        item("body_displacement", 1, "zs, m"),
-        item("body_velocity", 2, "zs', m/s"),
-        item("body_acceleration", 3, "zs'', m/s2"),
-        item("suspension_deflection", 4, "zs - zu, m"),
-    ],
+    items: Law::ITEMS,
 };
 
 /// Every output depends on every measurement at the same instant (the force is computed at the
@@ -72,24 +36,7 @@ const MEASURED: &[&str] = &[
     "zs_ddot",
 ];
 
-/// The [`Access`] of a controller parameter (a path in [`ControllerParams`]): read as set,
-/// changed through [`SuspensionController::tune`], which a running controller may refuse.
-macro_rules! tuned {
-    ($($path:ident).+) => {
-        Access::read_write(
-            |c| Ok(c.params.$($path).+),
-            |c, value| c.tune(|p| p.$($path).+ = value),
-        )
-    };
-}
-
-const INF: f64 = f64::INFINITY;
-
-/// The default design vehicle: the plant's default car.
-const VEHICLE: Vehicle = Vehicle::DEFAULT;
-
-/// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
-/// (checked by a test), so the library and the FMU start from the same controller.
+/// The controller's own parameters; each law declares its own in its module.
 const PARAMETERS: &[V] = &[
     V::parameter(
         "law",
@@ -97,188 +44,67 @@ const PARAMETERS: &[V] = &[
         Kind::Enumeration(
             Enumeration {
                 declared_type: &LAW_TYPE,
-                start: Some(3),
+                start: Some(Law::DEFAULT.fmi_value()),
             },
             Access::read_write(|c| Ok(c.params.law.fmi_value()), |c, law| c.set_law(law)),
         ),
     ),
     V::parameter(
-        "pid_measurement",
-        "The measurement the PID regulates",
-        Kind::Enumeration(
-            Enumeration {
-                declared_type: &PID_MEASUREMENT_TYPE,
-                start: Some(2),
-            },
+        "semi_active",
+        "Only dissipate, as a controllable damper: F*(zs_dot - zu_dot) <= 0, else 0",
+        Kind::Boolean(
+            Boolean { start: Some(false) },
             Access::read_write(
-                |c| Ok(c.params.pid.measurement.fmi_value()),
-                |c, measurement| c.set_pid_measurement(measurement),
+                |c| Ok(c.params.semi_active),
+                |c, on| c.tune_params(|p| p.semi_active = on),
+            ),
+        ),
+    ),
+];
+
+/// The laws' parameters, law by law.
+const LAW_PARAMETERS: [V; count(LawVariables::<SuspensionController>::PARTS)] =
+    concat(LawVariables::<SuspensionController>::PARTS);
+
+const ACTUATOR: &[V] = &[
+    V::parameter(
+        "f_max",
+        "Actuator force limit: supply pressure (2000 psi = 13.79 MPa on the rig) times piston area; INF = ideal",
+        Kind::Real(
+            Real::unit("N").start(Actuator::DEFAULT.f_max),
+            Access::read_write(
+                |c| Ok(c.params.actuator.f_max),
+                |c, f_max| c.tune_params(|p| p.actuator.f_max = f_max),
             ),
         ),
     ),
     V::parameter(
-        "semi_active",
-        "Only dissipate, as a controllable damper: F*(zs_dot - zu_dot) <= 0, else 0",
-        Kind::Boolean(Boolean { start: Some(false) }, tuned!(semi_active)),
-    ),
-    V::tunable(
-        "k1",
-        "Full-state gain on the suspension deflection zs - zu",
-        Kind::Real(Real::unit("N/m").start(9610.0), tuned!(full_state.k1)),
-    ),
-    V::tunable(
-        "k2",
-        "Full-state gain on the body velocity zs'",
-        Kind::Real(Real::unit("N.s/m").start(-958.0), tuned!(full_state.k2)),
-    ),
-    V::tunable(
-        "k3",
-        "Full-state gain on the tire deflection zu - zr",
-        Kind::Real(Real::unit("N/m").start(9350.0), tuned!(full_state.k3)),
-    ),
-    V::tunable(
-        "k4",
-        "Full-state gain on the wheel velocity zu'",
-        Kind::Real(Real::unit("N.s/m").start(23.7), tuned!(full_state.k4)),
-    ),
-    V::tunable(
-        "kb",
-        "Skyhook gain: F = kb*zs' (< 0 damps the body)",
-        Kind::Real(Real::unit("N.s/m").start(-4000.0), tuned!(kb)),
-    ),
-    V::tunable(
-        "kg",
-        "Groundhook gain: F = -kg*zu' (< 0 damps the wheel)",
-        Kind::Real(Real::unit("N.s/m").start(-1000.0), tuned!(kg)),
-    ),
-    V::tunable(
-        "alpha",
-        "Hybrid blend: 1 = skyhook, 0 = groundhook",
-        Kind::Real(Real::unit("").start(0.5).min(0.0).max(1.0), tuned!(alpha)),
-    ),
-    V::tunable(
-        "kp",
-        "PID proportional gain (unit depends on pid_measurement)",
-        Kind::Real(Real::unit("").start(4000.0), tuned!(pid.kp)),
-    ),
-    V::tunable(
-        "ki",
-        "PID integral gain (unit depends on pid_measurement)",
-        Kind::Real(Real::unit("").start(1000.0), tuned!(pid.ki)),
-    ),
-    V::tunable(
-        "kd",
-        "PID derivative gain (unit depends on pid_measurement)",
-        Kind::Real(Real::unit("").start(30.0), tuned!(pid.kd)),
-    ),
-    V::tunable(
-        "pid_setpoint",
-        "PID setpoint r, in the unit of pid_measurement",
-        Kind::Real(Real::unit("").start(0.0), tuned!(pid.setpoint)),
-    ),
-    V::parameter(
-        "pid_tf",
-        "Time constant of the PID derivative filter (0 = unfiltered)",
-        Kind::Real(Real::unit("s").start(0.01).min(0.0), tuned!(pid.tf)),
-    ),
-    V::parameter(
-        "ms",
-        "LQR design vehicle: sprung mass",
-        Kind::Real(
-            Real::unit("kg").start(VEHICLE.ms).min(0.0),
-            tuned!(lqr.vehicle.ms),
-        ),
-    ),
-    V::parameter(
-        "mu",
-        "LQR design vehicle: unsprung mass",
-        Kind::Real(
-            Real::unit("kg").start(VEHICLE.mu).min(0.0),
-            tuned!(lqr.vehicle.mu),
-        ),
-    ),
-    V::parameter(
-        "ks",
-        "LQR design vehicle: suspension stiffness",
-        Kind::Real(
-            Real::unit("N/m").start(VEHICLE.ks).min(0.0),
-            tuned!(lqr.vehicle.ks),
-        ),
-    ),
-    V::parameter(
-        "bs",
-        "LQR design vehicle: suspension damping",
-        Kind::Real(
-            Real::unit("N.s/m").start(VEHICLE.bs).min(0.0),
-            tuned!(lqr.vehicle.bs),
-        ),
-    ),
-    V::parameter(
-        "kt",
-        "LQR design vehicle: tire stiffness",
-        Kind::Real(
-            Real::unit("N/m").start(VEHICLE.kt).min(0.0),
-            tuned!(lqr.vehicle.kt),
-        ),
-    ),
-    V::parameter(
-        "bt",
-        "LQR design vehicle: tire damping",
-        Kind::Real(
-            Real::unit("N.s/m").start(VEHICLE.bt).min(0.0),
-            tuned!(lqr.vehicle.bt),
-        ),
-    ),
-    V::parameter(
-        "q_acc",
-        "LQR weight on zs'' squared",
-        Kind::Real(
-            Real::unit("s4/m2").start(1.0).min(0.0),
-            tuned!(lqr.weights.q_acc),
-        ),
-    ),
-    V::parameter(
-        "q_susp",
-        "LQR weight on (zs - zu) squared",
-        Kind::Real(
-            Real::unit("1/m2").start(1.0 / (0.05 * 0.05)).min(0.0),
-            tuned!(lqr.weights.q_susp),
-        ),
-    ),
-    V::parameter(
-        "q_tire",
-        "LQR weight on (zu - zr) squared",
-        Kind::Real(
-            Real::unit("1/m2").start(1.0 / (0.005 * 0.005)).min(0.0),
-            tuned!(lqr.weights.q_tire),
-        ),
-    ),
-    V::parameter(
-        "r",
-        "LQR weight on F squared (> 0)",
-        Kind::Real(
-            Real::unit("1/N2").start(1.0 / (2000.0 * 2000.0)),
-            tuned!(lqr.weights.r),
-        ),
-    ),
-    V::parameter(
-        "f_max",
-        "Actuator force limit: supply pressure (2000 psi = 13.79 MPa on the rig) times piston area; INF = ideal",
-        Kind::Real(Real::unit("N").start(INF), tuned!(actuator.f_max)),
-    ),
-    V::parameter(
         "rate_max",
         "Actuator rate limit; INF = ideal",
-        Kind::Real(Real::unit("N/s").start(INF), tuned!(actuator.rate_max)),
+        Kind::Real(
+            Real::unit("N/s").start(Actuator::DEFAULT.rate_max),
+            Access::read_write(
+                |c| Ok(c.params.actuator.rate_max),
+                |c, rate_max| c.tune_params(|p| p.actuator.rate_max = rate_max),
+            ),
+        ),
     ),
     V::parameter(
         "tau",
         "Actuator first-order lag (servo-valve bandwidth); 0 = none",
-        Kind::Real(Real::unit("s").start(0.0).min(0.0), tuned!(actuator.tau)),
+        Kind::Real(
+            Real::unit("s").start(Actuator::DEFAULT.tau).min(0.0),
+            Access::read_write(
+                |c| Ok(c.params.actuator.tau),
+                |c, tau| c.tune_params(|p| p.actuator.tau = tau),
+            ),
+        ),
     ),
 ];
 
-/// The gains of the LQR design, from the running controller or designed for reading.
+/// The LQR law's calculated parameters: the gains the running controller designed, or a design
+/// made for reading before. They read the controller's state rather than the law's parameters,
+/// so they are declared with the controller's variables.
 const LQR_GAINS: &[V] = &[
     V::calculated_parameter(
         "lqr_k1",
@@ -364,7 +190,14 @@ const OUTPUTS: &[V] = &[
     ),
 ];
 
-const PARTS: &[&[V]] = &[PARAMETERS, LQR_GAINS, MEASUREMENTS, OUTPUTS];
+const PARTS: &[&[V]] = &[
+    PARAMETERS,
+    &LAW_PARAMETERS,
+    ACTUATOR,
+    LQR_GAINS,
+    MEASUREMENTS,
+    OUTPUTS,
+];
 
 /// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
 /// (checked by a test), so the library and the FMU start from the same controller.
@@ -412,8 +245,8 @@ impl SuspensionController {
         if let Some(gains) = self.running.as_ref().and_then(Controller::designed_gains) {
             return Ok(gains[index]);
         }
-        let design = design_lqr(&self.params.lqr.vehicle, &self.params.lqr.weights)
-            .map_err(ModelError::invalid)?;
+        let lqr = &self.params.laws.lqr;
+        let design = design_lqr(&lqr.vehicle, &lqr.weights).map_err(ModelError::invalid)?;
         Ok(design.k[index])
     }
 
@@ -428,7 +261,7 @@ impl SuspensionController {
 
     /// Changes a copy of the parameters and applies it whole: a running controller validates
     /// it and refuses it, leaving everything as it was, if it does not hold.
-    fn tune(&mut self, change: impl FnOnce(&mut ControllerParams)) -> ModelResult<()> {
+    fn tune_params(&mut self, change: impl FnOnce(&mut ControllerParams)) -> ModelResult<()> {
         let mut params = self.params;
         change(&mut params);
         self.apply_params(params)
@@ -436,15 +269,22 @@ impl SuspensionController {
 
     fn set_law(&mut self, value: i32) -> ModelResult<()> {
         let law = Law::from_fmi(value)
-            .ok_or_else(|| ModelError::invalid(format!("law = {value} is not 1..=7")))?;
-        self.tune(|p| p.law = law)
+            .ok_or_else(|| ModelError::invalid(format!("law = {value} is no law's value")))?;
+        self.tune_params(|p| p.law = law)
+    }
+}
+
+/// Each law's FMU variables read and change its parameters here.
+impl<L> Tunes<L> for SuspensionController
+where
+    LawParams: Has<L>,
+{
+    fn law(&self) -> &L {
+        self.params.laws.get()
     }
 
-    fn set_pid_measurement(&mut self, value: i32) -> ModelResult<()> {
-        let measurement = PidMeasurement::from_fmi(value).ok_or_else(|| {
-            ModelError::invalid(format!("pid_measurement = {value} is not 1..=4"))
-        })?;
-        self.tune(|p| p.pid.measurement = measurement)
+    fn tune(&mut self, change: impl FnOnce(&mut L)) -> ModelResult<()> {
+        self.tune_params(|p| change(p.laws.get_mut()))
     }
 }
 

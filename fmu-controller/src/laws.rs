@@ -1,195 +1,148 @@
-//! The static control laws: pure functions of the measurements.
+//! The control laws, one module each, and the registry that makes them the `law` parameter.
+//!
+//! A law is one unit ([`ControlLaw`], [`Parameters`]): its module holds its parameters (struct,
+//! defaults, checks, FMU variables), its formula and its enumeration item. `laws!` below lists
+//! every law once, with its enumeration value, and derives from that one list the [`Law`]
+//! enumeration, its items in modelDescription.xml, the parameters of every law ([`LawParams`])
+//! with their FMU variables, and the dispatch to the selected law. Adding a law is a module and
+//! a line here (see the README, "Adding a control law").
 //!
 //! Sign convention (physics.md): `F` is the actuator force between the masses, `+F` on the sprung
 //! mass (body), `-F` on the unsprung mass (wheel). Every signal is a deviation from the static
 //! equilibrium, so each law gives `F = 0` at rest.
 
+mod unit;
+
+use std::marker::PhantomData;
+
+use fmi_export::Variable;
+use fmi_export::variables::EnumerationItem;
 use serde::{Deserialize, Serialize};
 
-/// The measurements the controller reads at a communication point.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Measurements {
-    /// Suspension deflection zs - zu, m.
-    pub susp_deflection: f64,
-    /// Body velocity zs', m/s.
-    pub zs_dot: f64,
-    /// Tire deflection zu - zr, m.
-    pub tire_deflection: f64,
-    /// Wheel velocity zu', m/s.
-    pub zu_dot: f64,
-    /// Body displacement zs, m.
-    pub zs: f64,
-    /// Body acceleration zs'', m/s^2.
-    pub zs_ddot: f64,
-}
+use crate::error::ConfigError;
+pub use crate::measurements::{InputError, Measurements};
+pub use unit::{ControlLaw, Has, Parameters, Sample, Tunes};
 
-/// A measurement that is NaN or infinite; the controller keeps its previous inputs.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("input `{name}` is not finite ({value})")]
-pub struct InputError {
-    /// Field name of the offending input.
-    pub name: &'static str,
-    /// Offending value.
-    pub value: f64,
-}
+/// Declares the laws: `value Variant => module::Type`, where `value` is the law's item value
+/// in the `ControlLaw` enumeration (the number experiment files and tools use: never reuse or
+/// renumber one) and `module` the law's file in `laws/`. The order is the order of the laws'
+/// parameters in modelDescription.xml.
+macro_rules! laws {
+    ($($value:literal $variant:ident => $module:ident::$law:ident),+ $(,)?) => {
+        $(pub mod $module;)+
+        $(pub use $module::$law;)+
 
-impl Measurements {
-    /// Checks that every input is finite, naming the first that is not.
-    pub fn check(&self) -> Result<(), InputError> {
-        // The sum is finite only if every term is (a NaN or an infinity survives addition), so
-        // the usual case costs five additions; only a failure looks for the culprit.
-        let sum = self.susp_deflection
-            + self.zs_dot
-            + self.tire_deflection
-            + self.zu_dot
-            + self.zs
-            + self.zs_ddot;
-        if sum.is_finite() {
-            return Ok(());
+        /// The control law, chosen by the `law` parameter. Discriminants are its FMI values.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+        pub enum Law {
+            $(
+                #[doc = concat!("[`", stringify!($law), "`]")]
+                $variant = $value,
+            )+
         }
-        let fields = [
-            ("susp_deflection", self.susp_deflection),
-            ("zs_dot", self.zs_dot),
-            ("tire_deflection", self.tire_deflection),
-            ("zu_dot", self.zu_dot),
-            ("zs", self.zs),
-            ("zs_ddot", self.zs_ddot),
-        ];
-        match fields.into_iter().find(|(_, v)| !v.is_finite()) {
-            Some((name, value)) => Err(InputError { name, value }),
-            None => Ok(()),
-        }
-    }
 
-    /// The relative velocity zs' - zu' across the suspension.
-    pub fn relative_velocity(&self) -> f64 {
-        self.zs_dot - self.zu_dot
-    }
+        impl Law {
+            /// Every law, in registration order.
+            pub const ALL: [Law; [$($value),+].len()] = [$(Law::$variant),+];
+
+            /// The items of the `ControlLaw` enumeration.
+            pub const ITEMS: &'static [EnumerationItem] = &[$(EnumerationItem {
+                name: <$law as ControlLaw<LawParams>>::NAME,
+                value: $value,
+                description: <$law as ControlLaw<LawParams>>::DESCRIPTION,
+            }),+];
+
+            /// Item name for modelDescription.xml.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Law::$variant => <$law as ControlLaw<LawParams>>::NAME,)+
+                }
+            }
+
+            /// The force the law demands at this sample.
+            pub fn force(self, sample: &Sample<'_, LawParams>) -> f64 {
+                match self {
+                    $(Law::$variant => Has::<$law>::get(sample.laws).force(sample),)+
+                }
+            }
+        }
+
+        /// The parameters of every law: each law keeps its own, whichever is selected.
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+        pub struct LawParams {
+            $(
+                #[doc = concat!("[`", stringify!($law), "`]")]
+                pub $module: $law,
+            )+
+        }
+
+        impl LawParams {
+            pub const DEFAULT: LawParams = LawParams { $($module: $law::DEFAULT,)+ };
+
+            /// Checks every law's parameters, law by law, naming the first one that is wrong.
+            pub fn check(&self) -> Result<(), ConfigError> {
+                $(ControlLaw::<LawParams>::check(&self.$module)?;)+
+                Ok(())
+            }
+        }
+
+        $(
+            impl Has<$law> for LawParams {
+                fn get(&self) -> &$law {
+                    &self.$module
+                }
+                fn get_mut(&mut self) -> &mut $law {
+                    &mut self.$module
+                }
+            }
+
+            impl Registered for $law {
+                const LAW: Law = Law::$variant;
+            }
+        )+
+
+        /// The FMU parameters of every law, law by law, for a model `M` that holds them.
+        pub struct LawVariables<M>(PhantomData<M>);
+
+        impl<M: 'static $(+ Tunes<$law>)+> LawVariables<M> {
+            pub const PARTS: &'static [&'static [Variable<M>]] =
+                &[$(<$law as Parameters<M>>::VARIABLES),+];
+        }
+    };
 }
 
-/// The control law, chosen by a parameter. Discriminants are the FMI Enumeration values.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Law {
-    /// F = 0.
-    Passive = 1,
-    /// Thesis eq. 2-17 with the parameter gains.
-    FullState = 2,
-    /// Thesis eq. 2-18, F = kb*zs'.
-    #[default]
-    Skyhook = 3,
-    /// PID on a selectable measurement (the thesis's title controller).
-    Pid = 4,
-    /// F = -kg*zu' (force kg*zu' on the wheel).
-    Groundhook = 5,
-    /// alpha*skyhook + (1 - alpha)*groundhook.
-    Hybrid = 6,
-    /// Eq. 2-17 with gains designed by LQR.
-    Lqr = 7,
+laws! {
+    1 Passive => passive::Passive,
+    2 FullState => full_state::FullState,
+    3 Skyhook => skyhook::Skyhook,
+    5 Groundhook => groundhook::Groundhook,
+    6 Hybrid => hybrid::Hybrid,
+    4 Pid => pid::Pid,
+    7 Lqr => lqr::Lqr,
+}
+
+/// A law's place in the registry: which [`Law`] its parameters are for.
+pub trait Registered {
+    const LAW: Law;
 }
 
 impl Law {
-    /// All laws in FMI order.
-    pub const ALL: [Law; 7] = [
-        Law::Passive,
-        Law::FullState,
-        Law::Skyhook,
-        Law::Pid,
-        Law::Groundhook,
-        Law::Hybrid,
-        Law::Lqr,
-    ];
+    /// The default law: skyhook, the thesis's semi-active benchmark.
+    pub const DEFAULT: Law = Law::Skyhook;
 
-    /// The FMI Enumeration value (1..=7).
-    pub fn fmi_value(self) -> i32 {
+    /// The FMI Enumeration value.
+    pub const fn fmi_value(self) -> i32 {
         self as i32
     }
 
-    /// The law of an FMI Enumeration value, `None` outside 1..=7.
+    /// The law of an FMI Enumeration value, `None` for a value no law has.
     pub fn from_fmi(value: i32) -> Option<Self> {
         Self::ALL.into_iter().find(|l| l.fmi_value() == value)
     }
-
-    /// Item name for modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Law::Passive => "passive",
-            Law::FullState => "full_state",
-            Law::Skyhook => "skyhook",
-            Law::Pid => "pid",
-            Law::Groundhook => "groundhook",
-            Law::Hybrid => "hybrid",
-            Law::Lqr => "lqr",
-        }
-    }
 }
 
-/// Gains of the full-state law (thesis eq. 2-17).
-///
-/// Defaults: the LQR design for the default vehicle and weights ([`crate::lqr::LqrWeights`]),
-/// rounded to three significant digits; `tests/laws_defaults.rs` checks the rounding and that
-/// they are stable and beat passive on the thesis's 0.1 m step.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FullStateGains {
-    /// Gain on zs - zu, N/m.
-    pub k1: f64,
-    /// Gain on zs', N s/m.
-    pub k2: f64,
-    /// Gain on zu - zr, N/m.
-    pub k3: f64,
-    /// Gain on zu', N s/m.
-    pub k4: f64,
-}
-
-impl Default for FullStateGains {
+impl Default for Law {
     fn default() -> Self {
-        Self {
-            k1: 9610.0,
-            k2: -958.0,
-            k3: 9350.0,
-            k4: 23.7,
-        }
-    }
-}
-
-impl FullStateGains {
-    /// The gains as `[k1, k2, k3, k4]`.
-    pub fn to_array(self) -> [f64; 4] {
-        [self.k1, self.k2, self.k3, self.k4]
-    }
-}
-
-/// Full-state feedback, thesis eq. 2-17:
-/// `F = k1*(zs - zu) + k2*zs' + k3*(zu - zr) + k4*zu'`.
-pub fn full_state(k: [f64; 4], m: &Measurements) -> f64 {
-    k[0] * m.susp_deflection + k[1] * m.zs_dot + k[2] * m.tire_deflection + k[3] * m.zu_dot
-}
-
-/// Skyhook damping, thesis eq. 2-18: `F = kb*zs'`; `kb < 0` damps the body.
-pub fn skyhook(kb: f64, m: &Measurements) -> f64 {
-    kb * m.zs_dot
-}
-
-/// Groundhook damping: the force on the wheel is `kg*zu'`, so `F = -kg*zu'` on the body.
-///
-/// The gain is stated on the mass it damps, like the skyhook's, so `kg < 0` damps the wheel
-/// just as `kb < 0` damps the body.
-pub fn groundhook(kg: f64, m: &Measurements) -> f64 {
-    -kg * m.zu_dot
-}
-
-/// Hybrid skyhook/groundhook: `alpha*skyhook + (1 - alpha)*groundhook`, alpha in [0, 1]
-/// (1 = pure skyhook, comfort; 0 = pure groundhook, road holding).
-pub fn hybrid(alpha: f64, kb: f64, kg: f64, m: &Measurements) -> f64 {
-    alpha * skyhook(kb, m) + (1.0 - alpha) * groundhook(kg, m)
-}
-
-/// Semi-active clipping: a controllable damper can only dissipate, so a force that would push
-/// along the relative velocity (`F*(zs' - zu') > 0`) becomes 0. A passive damper's body force
-/// `bs*(zu' - zs')` always satisfies `F*(zs' - zu') <= 0`.
-pub fn semi_active(f: f64, m: &Measurements) -> f64 {
-    if f * m.relative_velocity() > 0.0 {
-        0.0
-    } else {
-        f
+        Self::DEFAULT
     }
 }

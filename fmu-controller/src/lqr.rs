@@ -54,14 +54,18 @@ pub struct LqrWeights {
     pub r: f64,
 }
 
+impl LqrWeights {
+    pub const DEFAULT: LqrWeights = LqrWeights {
+        q_acc: 1.0,
+        q_susp: 1.0 / (0.05 * 0.05),
+        q_tire: 1.0 / (0.005 * 0.005),
+        r: 1.0 / (2000.0 * 2000.0),
+    };
+}
+
 impl Default for LqrWeights {
     fn default() -> Self {
-        Self {
-            q_acc: 1.0,
-            q_susp: 1.0 / (0.05 * 0.05),
-            q_tire: 1.0 / (0.005 * 0.005),
-            r: 1.0 / (2000.0 * 2000.0),
-        }
+        Self::DEFAULT
     }
 }
 

@@ -76,7 +76,12 @@ fn each_real_parameter_is_bound_to_its_field() {
     }
     let p = fmu.core.model.params();
     assert_eq!(
-        (p.kb, p.pid.kp, p.lqr.vehicle.ms, p.actuator.tau),
+        (
+            p.laws.skyhook.kb,
+            p.laws.pid.kp,
+            p.laws.lqr.vehicle.ms,
+            p.actuator.tau
+        ),
         (-15000.0, 123.0, 250.0, 0.02)
     );
 }

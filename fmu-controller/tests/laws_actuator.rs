@@ -5,17 +5,15 @@
 
 use fmu_controller::actuator::{Actuator, SUPPLY_PRESSURE_PA, force_limit};
 use fmu_controller::controller::{Controller, ControllerParams};
-use fmu_controller::laws::{Law, Measurements};
+use fmu_controller::laws::{Measurements, Skyhook};
 use proptest::prelude::*;
 
 const KB: f64 = -1000.0;
 
 fn skyhook_with(actuator: Actuator) -> Controller {
     Controller::new(ControllerParams {
-        law: Law::Skyhook,
-        kb: KB,
         actuator,
-        ..Default::default()
+        ..ControllerParams::with_law(Skyhook { kb: KB })
     })
     .expect("valid")
 }

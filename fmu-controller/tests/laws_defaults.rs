@@ -7,7 +7,7 @@
 #![allow(clippy::expect_used)]
 
 use fmu_controller::controller::{Controller, ControllerParams};
-use fmu_controller::laws::{Law, Measurements};
+use fmu_controller::laws::{Law, Measurements, Skyhook};
 use fmu_controller::lqr::{LqrWeights, Vehicle, design_lqr};
 
 /// The default vehicle, which the default gains were designed for.
@@ -132,7 +132,7 @@ fn default_laws_are_stable_and_beat_passive_on_the_thesis_step() {
 #[test]
 fn full_state_defaults_are_the_rounded_default_lqr_design() {
     let design = design_lqr(&Vehicle::default(), &LqrWeights::default()).expect("design");
-    let gains = ControllerParams::default().full_state.to_array();
+    let gains = ControllerParams::default().laws.full_state.to_array();
     println!("LQR default design: {design:?}");
     for (g, k) in gains.iter().zip(design.k) {
         assert!(
@@ -148,13 +148,7 @@ fn skyhook_gain_trades_comfort_for_road_holding() {
     let gains = [-1000.0, -4000.0, -7000.0, -15000.0];
     let runs: Vec<Run> = gains
         .into_iter()
-        .map(|kb| {
-            simulate(ControllerParams {
-                law: Law::Skyhook,
-                kb,
-                ..Default::default()
-            })
-        })
+        .map(|kb| simulate(ControllerParams::with_law(Skyhook { kb })))
         .collect();
     for (kb, run) in gains.iter().zip(&runs) {
         println!(

@@ -4,8 +4,8 @@
 #![allow(clippy::expect_used)]
 
 use fmu_controller::controller::{ConfigError, Controller, ControllerParams};
-use fmu_controller::laws::{FullStateGains, Law, Measurements};
-use fmu_controller::pid::PidMeasurement;
+use fmu_controller::laws::pid::PidMeasurement;
+use fmu_controller::laws::{FullState, Groundhook, Hybrid, Law, Measurements, Skyhook};
 use proptest::prelude::*;
 
 fn measurements() -> impl Strategy<Value = Measurements> {
@@ -43,8 +43,8 @@ proptest! {
         m in measurements(),
         k in prop::array::uniform4(-20000.0..20000.0f64),
     ) {
-        let gains = FullStateGains { k1: k[0], k2: k[1], k3: k[2], k4: k[3] };
-        let p = ControllerParams { law: Law::FullState, full_state: gains, ..Default::default() };
+        let gains = FullState { k1: k[0], k2: k[1], k3: k[2], k4: k[3] };
+        let p = ControllerParams::with_law(gains);
         let expected = k[0] * (m.susp_deflection) + k[1] * m.zs_dot
             + k[2] * m.tire_deflection + k[3] * m.zu_dot;
         prop_assert!(close(force(p, m), expected));
@@ -52,7 +52,7 @@ proptest! {
 
     #[test]
     fn skyhook_is_eq_2_18_and_damps_the_body(m in measurements(), kb in -15000.0..-1.0f64) {
-        let f = force(ControllerParams { law: Law::Skyhook, kb, ..Default::default() }, m);
+        let f = force(ControllerParams::with_law(Skyhook { kb }), m);
         prop_assert!(close(f, kb * m.zs_dot));
         // Power into the body F*zs' is never positive.
         prop_assert!(f * m.zs_dot <= 0.0);
@@ -60,7 +60,7 @@ proptest! {
 
     #[test]
     fn groundhook_with_negative_gain_damps_the_wheel(m in measurements(), kg in -15000.0..-1.0f64) {
-        let f = force(ControllerParams { law: Law::Groundhook, kg, ..Default::default() }, m);
+        let f = force(ControllerParams::with_law(Groundhook { kg }), m);
         let wheel_force = -f;
         prop_assert!(close(wheel_force, kg * m.zu_dot));
         prop_assert!(wheel_force * m.zu_dot <= 0.0);
@@ -73,7 +73,9 @@ proptest! {
         kg in -15000.0..0.0f64,
         alpha in 0.0..=1.0f64,
     ) {
-        let p = ControllerParams { law: Law::Hybrid, kb, kg, alpha, ..Default::default() };
+        let mut p = ControllerParams::with_law(Hybrid { alpha });
+        p.laws.skyhook.kb = kb;
+        p.laws.groundhook.kg = kg;
         let expected = alpha * kb * m.zs_dot - (1.0 - alpha) * kg * m.zu_dot;
         prop_assert!(close(force(p, m), expected));
     }
@@ -87,8 +89,10 @@ proptest! {
         kg in -15000.0..15000.0f64,
     ) {
         let law = Law::ALL[law_index];
-        let gains = FullStateGains { k1: k[0], k2: k[1], k3: k[2], k4: k[3] };
-        let base = ControllerParams { law, full_state: gains, kb, kg, ..Default::default() };
+        let mut base = ControllerParams { law, ..Default::default() };
+        base.laws.full_state = FullState { k1: k[0], k2: k[1], k3: k[2], k4: k[3] };
+        base.laws.skyhook.kb = kb;
+        base.laws.groundhook.kg = kg;
         let active = force(base, m);
         let semi = force(ControllerParams { semi_active: true, ..base }, m);
         let v_rel = m.zs_dot - m.zu_dot;
@@ -105,10 +109,8 @@ proptest! {
     fn passive_damper_force_is_admissible_semi_active(m in measurements(), bs in 0.0..5000.0f64) {
         // The plant's damper force on the body, bs*(zu' - zs'), as the full-state law k4 = bs,
         // k2 = -bs: semi-active clipping must leave it alone.
-        let gains = FullStateGains { k1: 0.0, k2: -bs, k3: 0.0, k4: bs };
-        let p = ControllerParams {
-            law: Law::FullState, full_state: gains, semi_active: true, ..Default::default()
-        };
+        let gains = FullState { k1: 0.0, k2: -bs, k3: 0.0, k4: bs };
+        let p = ControllerParams { semi_active: true, ..ControllerParams::with_law(gains) };
         prop_assert!(close(force(p, m), bs * (m.zu_dot - m.zs_dot)));
     }
 }
@@ -127,14 +129,40 @@ fn every_law_is_zero_at_rest() {
     }
 }
 
+/// The values are the FMU's interface, which experiment files and the thesis's runs use
+/// (`law = 3` is the skyhook): they must never change, and a new law takes a value of its own.
 #[test]
-fn fmi_enumerations_are_one_based_in_declaration_order() {
-    for (i, law) in Law::ALL.iter().enumerate() {
-        assert_eq!(law.fmi_value(), i as i32 + 1);
-        assert_eq!(Law::from_fmi(i as i32 + 1), Some(*law));
+fn fmi_enumeration_values_are_the_published_ones() {
+    let published = [
+        (1, Law::Passive, "passive"),
+        (2, Law::FullState, "full_state"),
+        (3, Law::Skyhook, "skyhook"),
+        (4, Law::Pid, "pid"),
+        (5, Law::Groundhook, "groundhook"),
+        (6, Law::Hybrid, "hybrid"),
+        (7, Law::Lqr, "lqr"),
+    ];
+    let mut values: Vec<i32> = Law::ALL.iter().map(|l| l.fmi_value()).collect();
+    values.sort_unstable();
+    values.dedup();
+    assert_eq!(
+        values.len(),
+        Law::ALL.len(),
+        "every law has a value of its own"
+    );
+    for (value, law, name) in published {
+        assert_eq!(law.fmi_value(), value);
+        assert_eq!(Law::from_fmi(value), Some(law));
+        assert_eq!(law.name(), name);
+        let item = Law::ITEMS
+            .iter()
+            .find(|i| i.value == value)
+            .expect("an item");
+        assert_eq!(item.name, name);
     }
-    assert_eq!(Law::from_fmi(0), None);
-    assert_eq!(Law::from_fmi(8), None);
+    for unused in [0, -1, i32::MAX] {
+        assert_eq!(Law::from_fmi(unused), None);
+    }
     assert_eq!(Law::default(), Law::Skyhook);
     for (i, m) in PidMeasurement::ALL.iter().enumerate() {
         assert_eq!(m.fmi_value(), i as i32 + 1);
@@ -171,26 +199,19 @@ fn non_finite_input_is_refused_by_name_and_state_kept() {
 #[test]
 fn invalid_parameters_are_refused_by_name() {
     let d = ControllerParams::default();
+    let with = |change: fn(&mut ControllerParams)| {
+        let mut params = d;
+        change(&mut params);
+        params
+    };
     let cases: Vec<(ControllerParams, &str)> = vec![
-        (ControllerParams { kb: f64::NAN, ..d }, "kb"),
-        (ControllerParams { alpha: 1.5, ..d }, "alpha"),
+        (with(|p| p.laws.skyhook.kb = f64::NAN), "kb"),
+        (with(|p| p.laws.hybrid.alpha = 1.5), "alpha"),
         (
-            ControllerParams {
-                full_state: FullStateGains {
-                    k3: f64::INFINITY,
-                    ..d.full_state
-                },
-                ..d
-            },
+            with(|p| p.laws.full_state.k3 = f64::INFINITY),
             "full_state.k3",
         ),
-        (
-            ControllerParams {
-                pid: fmu_controller::pid::PidParams { tf: -1.0, ..d.pid },
-                ..d
-            },
-            "pid.tf",
-        ),
+        (with(|p| p.laws.pid.tf = -1.0), "pid.tf"),
         (
             ControllerParams {
                 actuator: fmu_controller::actuator::Actuator {
@@ -243,7 +264,7 @@ fn invalid_parameters_are_refused_by_name() {
     // A refused change leaves the running controller as it was.
     let mut c = Controller::new(d).expect("valid");
     let before = c.clone();
-    assert!(c.set_params(ControllerParams { alpha: -0.1, ..d }).is_err());
+    assert!(c.set_params(with(|p| p.laws.hybrid.alpha = -0.1)).is_err());
     assert_eq!(c, before);
 }
 

@@ -5,7 +5,8 @@
 
 #![allow(clippy::expect_used)]
 
-use fmu_controller::controller::{ConfigError, Controller, ControllerParams, LqrParams};
+use fmu_controller::controller::{ConfigError, Controller, ControllerParams};
+use fmu_controller::laws::Lqr;
 use fmu_controller::laws::{Law, Measurements};
 use fmu_controller::lqr::{LqrError, LqrWeights, Vehicle, design_lqr};
 use nalgebra::{DMatrix, DVector, Matrix4, RowVector4, Vector4};
@@ -182,7 +183,8 @@ fn lqr_law_uses_the_designed_gains() {
         law: Law::Lqr,
         ..Default::default()
     };
-    let design = design_lqr(&params.lqr.vehicle, &params.lqr.weights).expect("design");
+    let lqr = &params.laws.lqr;
+    let design = design_lqr(&lqr.vehicle, &lqr.weights).expect("design");
     let mut c = Controller::new(params).expect("valid");
     assert_eq!(c.designed_gains(), Some(design.k));
     let m = Measurements {
@@ -266,15 +268,10 @@ fn impossible_designs_say_why() {
         "{err}"
     );
     // Through the controller the error names the LQR and is refused at configuration.
-    let lqr = LqrParams {
+    let params = ControllerParams::with_law(Lqr {
         vehicle: undamped,
         weights: nothing,
-    };
-    let params = ControllerParams {
-        law: Law::Lqr,
-        lqr,
-        ..Default::default()
-    };
+    });
     let err = Controller::new(params).expect_err("refused");
     assert!(matches!(err, ConfigError::Lqr(_)), "{err}");
     println!("{err}");

@@ -1,6 +1,6 @@
 //! The sampled PID against discrete-time closed forms derived by hand.
 //!
-//! With a constant step h, r = 0 and a = tf/(tf + h), the backward-Euler forms of `pid.rs` give:
+//! With a constant step h, r = 0 and a = tf/(tf + h), the backward-Euler forms of `laws/pid.rs` give:
 //! - step y_0 = 0, y_k = Y (k >= 1): u_k = -kp*Y - ki*h*Y*k - kd*Y/(tf + h)*a^(k-1);
 //! - ramp y_k = R*h*k: u_k = -kp*R*h*k - ki*R*h^2*k*(k+1)/2 - kd*R*(1 - a^k)
 //!   (the derivative recursion D_k = a*D_(k-1) - kd*R*h/(tf + h) sums to a geometric series).
@@ -9,25 +9,23 @@
 
 use fmu_controller::actuator::Actuator;
 use fmu_controller::controller::{Controller, ControllerParams};
-use fmu_controller::laws::{Law, Measurements};
-use fmu_controller::pid::{PidMeasurement, PidParams};
+use fmu_controller::laws::Measurements;
+use fmu_controller::laws::pid::{Pid, PidMeasurement};
 
-fn pid_controller(pid: PidParams, f_max: f64) -> Controller {
+fn pid_controller(pid: Pid, f_max: f64) -> Controller {
     let actuator = Actuator {
         f_max,
         ..Actuator::default()
     };
     Controller::new(ControllerParams {
-        law: Law::Pid,
-        pid,
         actuator,
-        ..Default::default()
+        ..ControllerParams::with_law(pid)
     })
     .expect("valid")
 }
 
-fn on_zs(kp: f64, ki: f64, kd: f64, tf: f64) -> PidParams {
-    PidParams {
+fn on_zs(kp: f64, ki: f64, kd: f64, tf: f64) -> Pid {
+    Pid {
         kp,
         ki,
         kd,
@@ -155,7 +153,7 @@ fn setpoint_change_gives_no_derivative_kick() {
     let dr = 0.05;
     pid.setpoint += dr;
     let mut params = *c.params();
-    params.pid = pid;
+    params.laws.pid = pid;
     c.set_params(params).expect("valid");
     // Only P and the current integral increment see the setpoint: kp*dr + ki*h*dr.
     let after = c.outputs().f;
@@ -177,7 +175,7 @@ fn each_measurement_is_selected() {
     };
     let expected = [m.zs, m.zs_dot, m.zs_ddot, m.susp_deflection];
     for (measurement, y) in PidMeasurement::ALL.into_iter().zip(expected) {
-        let pid = PidParams {
+        let pid = Pid {
             kp: 2.0,
             ki: 0.0,
             kd: 0.0,

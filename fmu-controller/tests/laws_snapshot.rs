@@ -6,8 +6,8 @@
 
 use fmu_controller::actuator::Actuator;
 use fmu_controller::controller::{Controller, ControllerParams};
+use fmu_controller::laws::pid::{Pid, PidMeasurement};
 use fmu_controller::laws::{Law, Measurements};
-use fmu_controller::pid::{PidMeasurement, PidParams};
 
 fn inputs(k: usize) -> Measurements {
     let t = k as f64 * 1e-3;
@@ -40,22 +40,20 @@ fn run(c: &mut Controller, from: usize, n: usize) -> Vec<(u64, u64, bool)> {
 #[test]
 fn clone_and_serde_round_trip_continue_bit_identically() {
     let params = ControllerParams {
-        law: Law::Pid,
         semi_active: true,
-        pid: PidParams {
+        actuator: Actuator {
+            f_max: 600.0,
+            rate_max: 50_000.0,
+            tau: 0.015,
+        },
+        ..ControllerParams::with_law(Pid {
             kp: 3000.0,
             ki: 2000.0,
             kd: 40.0,
             tf: 0.01,
             setpoint: 0.01,
             measurement: PidMeasurement::BodyVelocity,
-        },
-        actuator: Actuator {
-            f_max: 600.0,
-            rate_max: 50_000.0,
-            tau: 0.015,
-        },
-        ..Default::default()
+        })
     };
     let mut original = Controller::new(params).expect("valid");
     run(&mut original, 0, 1234);

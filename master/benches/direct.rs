@@ -12,7 +12,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fmu_controller::controller::{Controller, ControllerParams};
-use fmu_controller::laws::{Law, Measurements};
+use fmu_controller::laws::{Measurements, Skyhook};
 use fmu_plant::model::{Params, Plant};
 
 const STEP: f64 = 1e-3;
@@ -42,11 +42,7 @@ fn road(t: f64) -> f64 {
 fn direct(stop: f64) {
     let steps = (stop / STEP).round() as u64;
     let mut plant = Plant::new(Params::default(), 0.0).unwrap();
-    let params = ControllerParams {
-        law: Law::Skyhook,
-        kb: -15000.0,
-        ..ControllerParams::default()
-    };
+    let params = ControllerParams::with_law(Skyhook { kb: -15000.0 });
     let mut controller = Controller::new(params).unwrap();
     let cpu_started = cpu_ns();
     let started = Instant::now();

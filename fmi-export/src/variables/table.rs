@@ -23,10 +23,20 @@ pub const fn count<M>(parts: &[&[Variable<M>]]) -> usize {
 /// (parameters, calculated parameters, inputs, outputs, locals), otherwise as declared; value
 /// references are then numbered 0, 1, 2, ... per base type in that order.
 ///
-/// The canonical order is what tools show, and it keeps the value references of the variables
-/// a part declares independent of where the part is listed. `N` must be [`count`]`(parts)`;
-/// evaluated in a `const`, so a wrong `N` does not compile.
+/// The canonical order is the one tools show, and it lets a part (the parameters of a control
+/// law, say) be declared in one piece where it belongs, whatever types and causalities it
+/// mixes. `N` must be [`count`]`(parts)`; evaluated in a `const`, so a wrong `N` does not
+/// compile.
 pub const fn table<M, const N: usize>(parts: &[&[Variable<M>]]) -> [Variable<M>; N] {
+    let mut variables = concat(parts);
+    sort(&mut variables);
+    number(&mut variables);
+    variables
+}
+
+/// The variables of `parts` one after the other, as declared: a part made of parts, to hand
+/// to [`table`]. `N` must be [`count`]`(parts)`.
+pub const fn concat<M, const N: usize>(parts: &[&[Variable<M>]]) -> [Variable<M>; N] {
     assert!(
         N == count(parts),
         "N must be the number of variables in the parts"
@@ -43,8 +53,6 @@ pub const fn table<M, const N: usize>(parts: &[&[Variable<M>]]) -> [Variable<M>;
         }
         i += 1;
     }
-    sort(&mut variables);
-    number(&mut variables);
     variables
 }
 

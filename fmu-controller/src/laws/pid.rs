@@ -1,4 +1,5 @@
-//! The sampled PID controller (the thesis's title controller).
+//! The PID law: a sampled PID controller (the thesis's title controller) on a selectable
+//! measurement.
 //!
 //! The controller runs at the communication points `t_k`; the step `h_{k-1} = t_k - t_{k-1}` may
 //! change from step to step. At `t_k`, with `e_k = r - y_k`:
@@ -22,10 +23,14 @@
 //! `limit + |P| + |D|`, and it unwinds as soon as the error changes sign (no back-calculation gain
 //! to tune).
 
+use fmi_export::variables::{Access, Enumeration, EnumerationItem, EnumerationType, Kind, Real};
+use fmi_export::{ModelError, Variable};
 use serde::{Deserialize, Serialize};
 
+use super::unit::{ControlLaw, Parameters, Sample, Tunes, tuned};
 use crate::actuator::bound;
-use crate::laws::Measurements;
+use crate::error::{ConfigError, all_finite, require};
+use crate::measurements::Measurements;
 
 /// The measurement the PID regulates. Discriminants are the FMI Enumeration values.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -54,7 +59,7 @@ impl PidMeasurement {
     ];
 
     /// The FMI Enumeration value (1..=4).
-    pub fn fmi_value(self) -> i32 {
+    pub const fn fmi_value(self) -> i32 {
         self as i32
     }
 
@@ -64,12 +69,30 @@ impl PidMeasurement {
     }
 
     /// Item name for modelDescription.xml.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             PidMeasurement::BodyDisplacement => "body_displacement",
             PidMeasurement::BodyVelocity => "body_velocity",
             PidMeasurement::BodyAcceleration => "body_acceleration",
             PidMeasurement::SuspensionDeflection => "suspension_deflection",
+        }
+    }
+
+    /// What the measurement is, for its enumeration item.
+    const fn unit(self) -> &'static str {
+        match self {
+            PidMeasurement::BodyDisplacement => "zs, m",
+            PidMeasurement::BodyVelocity => "zs', m/s",
+            PidMeasurement::BodyAcceleration => "zs'', m/s2",
+            PidMeasurement::SuspensionDeflection => "zs - zu, m",
+        }
+    }
+
+    const fn item(self) -> EnumerationItem {
+        EnumerationItem {
+            name: self.name(),
+            value: self as i32,
+            description: self.unit(),
         }
     }
 
@@ -84,6 +107,18 @@ impl PidMeasurement {
     }
 }
 
+/// The `PidMeasurement` enumeration of the FMU, one item per measurement.
+pub const MEASUREMENT_TYPE: EnumerationType = EnumerationType {
+    name: "PidMeasurement",
+    description: "The signal the PID regulates",
+    items: &[
+        PidMeasurement::BodyDisplacement.item(),
+        PidMeasurement::BodyVelocity.item(),
+        PidMeasurement::BodyAcceleration.item(),
+        PidMeasurement::SuspensionDeflection.item(),
+    ],
+};
+
 /// PID parameters. The output limit is the actuator's `f_max`.
 ///
 /// Defaults: regulate the body velocity to 0 (r = 0), so that P is a skyhook damper
@@ -94,7 +129,7 @@ impl PidMeasurement {
 /// 9.3 Hz wheel hop of the default car). `tests/laws_defaults.rs` checks them on the thesis's
 /// 0.1 m step (peak |zs''| 80 % of passive).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PidParams {
+pub struct Pid {
     /// Proportional gain.
     pub kp: f64,
     /// Integral gain.
@@ -109,16 +144,20 @@ pub struct PidParams {
     pub measurement: PidMeasurement,
 }
 
-impl Default for PidParams {
+impl Pid {
+    pub const DEFAULT: Pid = Pid {
+        kp: 4000.0,
+        ki: 1000.0,
+        kd: 30.0,
+        tf: 0.01,
+        setpoint: 0.0,
+        measurement: PidMeasurement::BodyVelocity,
+    };
+}
+
+impl Default for Pid {
     fn default() -> Self {
-        Self {
-            kp: 4000.0,
-            ki: 1000.0,
-            kd: 30.0,
-            tf: 0.01,
-            setpoint: 0.0,
-            measurement: PidMeasurement::BodyVelocity,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -151,7 +190,7 @@ pub struct PidSample {
 /// Evaluates the PID at a sample with measurement `y`; `h_prev` is the step that led to this
 /// sample (`None` at the first sample) and `limit` the output limit (may be infinite).
 pub fn sample(
-    params: &PidParams,
+    params: &Pid,
     limit: f64,
     state: &PidState,
     y: f64,
@@ -188,18 +227,89 @@ pub fn sample(
     }
 }
 
+impl<P> ControlLaw<P> for Pid {
+    const NAME: &'static str = "pid";
+    const DESCRIPTION: &'static str =
+        "PID on pid_measurement, derivative on the measurement, anti-windup";
+
+    fn check(&self) -> Result<(), ConfigError> {
+        all_finite(&[
+            ("pid.kp", self.kp),
+            ("pid.ki", self.ki),
+            ("pid.kd", self.kd),
+            ("pid.tf", self.tf),
+            ("pid.setpoint", self.setpoint),
+        ])?;
+        require("pid.tf", self.tf, self.tf >= 0.0, ">= 0")
+    }
+
+    /// The PID's own output before the limits: the actuator applies the same `f_max` clamp.
+    fn force(&self, sample: &Sample<'_, P>) -> f64 {
+        sample.pid_output.unwrap_or(0.0)
+    }
+}
+
+impl<M: Tunes<Self> + 'static> Parameters<M> for Pid {
+    const VARIABLES: &'static [Variable<M>] = &[
+        Variable::tunable(
+            "kp",
+            "PID proportional gain (unit depends on pid_measurement)",
+            Kind::Real(Real::unit("").start(Self::DEFAULT.kp), tuned!(kp)),
+        ),
+        Variable::tunable(
+            "ki",
+            "PID integral gain (unit depends on pid_measurement)",
+            Kind::Real(Real::unit("").start(Self::DEFAULT.ki), tuned!(ki)),
+        ),
+        Variable::tunable(
+            "kd",
+            "PID derivative gain (unit depends on pid_measurement)",
+            Kind::Real(Real::unit("").start(Self::DEFAULT.kd), tuned!(kd)),
+        ),
+        Variable::tunable(
+            "pid_setpoint",
+            "PID setpoint r, in the unit of pid_measurement",
+            Kind::Real(Real::unit("").start(Self::DEFAULT.setpoint), tuned!(setpoint)),
+        ),
+        Variable::parameter(
+            "pid_tf",
+            "Time constant of the PID derivative filter (0 = unfiltered)",
+            Kind::Real(Real::unit("s").start(Self::DEFAULT.tf).min(0.0), tuned!(tf)),
+        ),
+        Variable::parameter(
+            "pid_measurement",
+            "The measurement the PID regulates",
+            Kind::Enumeration(
+                Enumeration {
+                    declared_type: &MEASUREMENT_TYPE,
+                    start: Some(Self::DEFAULT.measurement.fmi_value()),
+                },
+                Access::read_write(|m| Ok(m.law().measurement.fmi_value()), set_measurement),
+            ),
+        ),
+    ];
+}
+
+/// `pid_measurement` from its enumeration value.
+fn set_measurement<M: Tunes<Pid>>(model: &mut M, value: i32) -> fmi_export::ModelResult<()> {
+    let measurement = PidMeasurement::from_fmi(value).ok_or_else(|| {
+        ModelError::invalid(format!("pid_measurement = {value} is not 1..=4"))
+    })?;
+    model.tune(|pid| pid.measurement = measurement)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn first_sample_has_no_integral_or_derivative_history() {
-        let p = PidParams {
+        let p = Pid {
             kp: 2.0,
             ki: 10.0,
             kd: 5.0,
             tf: 0.01,
-            ..PidParams::default()
+            ..Pid::default()
         };
         let s = sample(&p, f64::INFINITY, &PidState::default(), 0.3, None);
         assert_eq!(s.output, 2.0 * -0.3);
@@ -215,12 +325,12 @@ mod tests {
 
     #[test]
     fn anti_windup_holds_only_the_increment_pushing_outwards() {
-        let p = PidParams {
+        let p = Pid {
             kp: 0.0,
             ki: 100.0,
             kd: 0.0,
             tf: 0.0,
-            ..PidParams::default()
+            ..Pid::default()
         };
         let at_limit = PidState {
             integral: 10.0,

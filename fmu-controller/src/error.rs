@@ -51,3 +51,29 @@ pub enum StateError {
         value: f64,
     },
 }
+
+/// The first of `values` that is NaN or infinite, as the error that names it.
+pub fn all_finite(values: &[(&'static str, f64)]) -> Result<(), ConfigError> {
+    match values.iter().find(|(_, value)| !value.is_finite()) {
+        Some(&(name, value)) => Err(ConfigError::NonFinite { name, value }),
+        None => Ok(()),
+    }
+}
+
+/// `Ok` if `holds`, else the error saying that `name` must be `requirement`.
+pub fn require(
+    name: &'static str,
+    value: f64,
+    holds: bool,
+    requirement: &'static str,
+) -> Result<(), ConfigError> {
+    if holds {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange {
+            name,
+            value,
+            requirement,
+        })
+    }
+}
