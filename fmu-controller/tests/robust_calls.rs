@@ -1,12 +1,8 @@
 //! SuspensionController.fmu against a careless importer: random FMI call sequences through the
-//! C functions (the harness is shared with the plant's tests), damaged serialized states.
+//! C functions (the export layer's test kit, as for the plant), damaged serialized states.
 
-#[path = "../../fmu-plant/tests/robust_support/mod.rs"]
-mod robust_support;
-
+use fmi_export::testkit::{Poison, foreign_states, fuzz, state};
 use fmu_controller::SuspensionController;
-use fmu_controller::fmu::vr;
-use robust_support::{Poison, foreign_states, fuzz, state};
 
 type M = SuspensionController;
 
@@ -14,14 +10,8 @@ type M = SuspensionController;
 fn random_call_sequences_follow_the_fmi_state_table() {
     let poisons = [
         // Checked whatever the law (the LQR weights only when the LQR law is selected).
-        Poison {
-            vr: vr::KP,
-            value: f64::INFINITY,
-        },
-        Poison {
-            vr: vr::ALPHA,
-            value: 2.0,
-        },
+        Poison::named::<M>("kp", f64::INFINITY),
+        Poison::named::<M>("alpha", 2.0),
     ];
     let tally = fuzz::<M>(0..8, 13_000, &poisons, &foreign_states());
     eprintln!("{tally:?}");

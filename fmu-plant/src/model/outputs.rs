@@ -4,15 +4,20 @@
 //! (state, inputs, 1). Outputs and partials come from the same rows, so the directional
 //! derivatives are exact by construction and always agree with the values.
 
+use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::events::{Switch, SwitchRows};
-use super::exact::{ModeTable, OutputMatrix};
-use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode};
+use super::inputs::Input;
+use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode, N_AUG};
 use super::params::Params;
 
 /// Number of real outputs.
 pub const N_OUTPUTS: usize = 14;
+
+/// All real outputs of a mode as one matrix on the augmented vector, rows in
+/// [`RealOutput::ALL`] order.
+pub type OutputMatrix = SMatrix<f64, N_OUTPUTS, N_AUG>;
 
 /// What the plant reports at a communication point. Displacements are relative to the static
 /// equilibrium at t0 (so all are 0 at rest); forces are total forces (static load included);
@@ -106,6 +111,33 @@ impl RealOutput {
     ];
 }
 
+impl RealOutput {
+    /// The name of the output, as the field of [`Outputs`] and the variable of the FMU.
+    pub const fn name(self) -> &'static str {
+        match self {
+            RealOutput::Zs => "zs",
+            RealOutput::Zu => "zu",
+            RealOutput::ZsDot => "zs_dot",
+            RealOutput::ZuDot => "zu_dot",
+            RealOutput::ZsDdot => "zs_ddot",
+            RealOutput::ZuDdot => "zu_ddot",
+            RealOutput::SuspDeflection => "susp_deflection",
+            RealOutput::TireDeflection => "tire_deflection",
+            RealOutput::TireForce => "tire_force",
+            RealOutput::TireForceRaw => "tire_force_raw",
+            RealOutput::SpringForce => "spring_force",
+            RealOutput::SpringForceRaw => "spring_force_raw",
+            RealOutput::DamperForce => "damper_force",
+            RealOutput::AirborneTime => "airborne_time",
+        }
+    }
+
+    /// The output of this name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|output| output.name() == name)
+    }
+}
+
 impl Outputs {
     /// The value of one real output.
     pub fn get(&self, output: RealOutput) -> f64 {
@@ -144,6 +176,15 @@ pub enum Wrt {
     ZsDot,
     /// Wheel velocity.
     ZuDot,
+}
+
+impl From<Input> for Wrt {
+    fn from(input: Input) -> Self {
+        match input {
+            Input::Road => Wrt::Road,
+            Input::Force => Wrt::Force,
+        }
+    }
 }
 
 impl Wrt {
@@ -187,7 +228,7 @@ fn output_row(
         RealOutput::TireForceRaw => tire_law,
         RealOutput::SpringForce if mode.seated => spring_law,
         RealOutput::SpringForceRaw => spring_law,
-        RealOutput::DamperForce => (unit(Aug::VU) - unit(Aug::VS)) * p.bs,
+        RealOutput::DamperForce => (unit(Aug::VU) - unit(Aug::VS)) * p.vehicle.bs,
         RealOutput::TireForce | RealOutput::SpringForce | RealOutput::AirborneTime => {
             AugRow::zeros()
         }
@@ -208,13 +249,14 @@ pub fn output_matrix(
     c
 }
 
-/// All outputs at augmented state `y` in `mode`: one matrix-vector product, skipping the
-/// columns of inputs that are zero (derivatives mostly are), which halves its cost.
-pub fn evaluate(table: &ModeTable, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
-    let mut v = table.outputs.column(Aug::ONE) * y[Aug::ONE];
+/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: one
+/// matrix-vector product, skipping the columns of inputs that are zero (derivatives mostly
+/// are), which halves its cost.
+pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+    let mut v = c.column(Aug::ONE) * y[Aug::ONE];
     for (j, &yj) in y.iter().enumerate().take(Aug::ONE) {
         if yj != 0.0 {
-            v += table.outputs.column(j) * yj;
+            v += c.column(j) * yj;
         }
     }
     let get = |o: RealOutput| v[o as usize];
@@ -238,8 +280,8 @@ pub fn evaluate(table: &ModeTable, mode: Mode, y: &AugVector, airborne_time: f64
     }
 }
 
-/// `d output / d wrt` in the mode of `table` (the mode is held: a partial never crosses a
-/// switch).
-pub fn partial(table: &ModeTable, output: RealOutput, wrt: Wrt) -> f64 {
-    table.outputs[(output as usize, wrt.index())]
+/// `d output / d wrt` in the mode whose output rows are `c` (the mode is held: a partial
+/// never crosses a switch).
+pub fn partial(c: &OutputMatrix, output: RealOutput, wrt: Wrt) -> f64 {
+    c[(output as usize, wrt.index())]
 }

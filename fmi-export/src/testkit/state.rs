@@ -1,14 +1,14 @@
 //! fmi2DeSerializeFMUstate against truncated, corrupted and foreign bytes: every one is
 //! fmi2Error with a message and hands out no state; the intact bytes still resume exactly.
 
-use super::{instantiate, reference_run, serialized_state};
-use fmi_export::Model;
-use fmi_export::abi::*;
-use fmi_export::exports as x;
-use std::ffi::c_int;
+use super::rng::Rng;
+use super::run::{instantiate, reference_run, serialized_state};
+use crate::Model;
+use crate::abi::*;
+use crate::exports as x;
 
-const ERROR: c_int = Fmi2Status::Error as c_int;
-const OK: c_int = Fmi2Status::Ok as c_int;
+const ERROR: fmi2Status = fmi2Status::ERROR;
+const OK: fmi2Status = fmi2Status::OK;
 
 /// FNV-1a over `bytes` from `seed`, as the published algorithm (64-bit prime 0x100000001b3).
 fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
@@ -18,15 +18,15 @@ fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
 }
 
 /// Deserializes `bytes` into `c`; returns the status and the state handed out (NULL if none).
-fn deserialize<M: Model>(c: Fmi2Component, bytes: &[u8]) -> (c_int, Fmi2FmuState) {
-    let mut state: Fmi2FmuState = std::ptr::null_mut();
+fn deserialize<M: Model>(c: fmi2Component, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: `bytes.len()` readable bytes and a valid out-pointer.
     let status =
         unsafe { x::deserialize_fmu_state::<M>(c, bytes.as_ptr().cast(), bytes.len(), &mut state) };
     (status, state)
 }
 
-fn refused<M: Model>(c: Fmi2Component, bytes: &[u8], what: &str) {
+fn refused<M: Model>(c: fmi2Component, bytes: &[u8], what: &str) {
     // SAFETY: live component; the log reference is dropped before the next call.
     let before = unsafe { x::log::<M>(c) }.unwrap().emitted();
     let (status, state) = deserialize::<M>(c, bytes);
@@ -58,7 +58,7 @@ pub fn every_truncation_and_every_bit_flip_is_refused<M: Model>() {
     let mut longer = bytes.clone();
     longer.push(0);
     refused::<M>(c, &longer, "a trailing byte");
-    let foreign = fmi_export::snapshot::encode("{another-model}", &vec![0u8; 40]).unwrap();
+    let foreign = crate::snapshot::encode("{another-model}", &vec![0u8; 40]).unwrap();
     refused::<M>(c, &foreign, "a state of another model");
     // The intact bytes still resume, and exactly where the source instance was.
     let (status, state) = deserialize::<M>(c, &bytes);
@@ -77,7 +77,7 @@ pub fn payload_garbage_under_a_valid_checksum_is_refused_or_harmless<M: Model>()
     // Header: 8 bytes marker, 4 bytes GUID length, the GUID, 8 bytes payload length.
     let guid_len = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
     let payload = 12 + guid_len + 8..bytes.len() - 8;
-    let mut rng = super::Rng::new(7);
+    let mut rng = Rng::new(7);
     let (mut refused_count, mut accepted) = (0, 0);
     for _ in 0..3000 {
         let mut damaged = bytes.clone();
@@ -100,10 +100,15 @@ pub fn payload_garbage_under_a_valid_checksum_is_refused_or_harmless<M: Model>()
         unsafe {
             assert_eq!(x::set_fmu_state::<M>(c, state), OK);
             let mut time = f64::NAN;
-            let status = x::get_status::<M, f64>(c, 2, &mut time, x::last_successful_time::<M>);
+            let status = x::get_status::<M, f64>(
+                c,
+                fmi2StatusKind::LAST_SUCCESSFUL_TIME,
+                &mut time,
+                x::last_successful_time::<M>,
+            );
             if status == OK && time.is_finite() {
                 let step = x::do_step::<M>(c, time, 1e-3, 0);
-                assert!(step <= Fmi2Status::Error as c_int, "status {step}");
+                assert!(step.0 <= fmi2Status::ERROR.0, "status {step}");
             }
             let mut state = state;
             assert_eq!(x::free_fmu_state::<M>(c, &mut state), OK);

@@ -1,115 +1,40 @@
-//! Random FMI call sequences through the C functions, checked against the FMI 2.0 Co-Simulation
-//! state table (section 4.2.4) written out here independently of the export crate.
+//! The driver of the random call sequences: one instance, its FMU states, and what the test
+//! expects of each call, from the state table written out in [`super::state_table`].
 //!
-//! Shared by the plant's and the controller's `robust_calls` tests (included with `#[path]`).
 //! Each call is either *legal* (right state, arguments a correct importer would pass: the
 //! expected status is fmi2OK, or fmi2Discard for a step) or *illegal* (wrong state, unknown value
 //! reference, NULL array, implausible length, NaN, wrong time, foreign or damaged FMU state: the
 //! expected status is fmi2Error with a fresh fmi2Error log message, and nothing changes).
 
-// Test support: failing loudly is what a test helper should do.
-#![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use fmi_export::abi::*;
-use fmi_export::exports as x;
-use fmi_export::state_machine::Call;
-use fmi_export::{BaseType, Causality, Kind, Model, Variability, Variable};
-use std::ffi::{CString, c_int};
+use super::rng::Rng;
+use super::run::instantiate;
+use super::state_table::{S, Shadow, allowed};
+use super::table::{Table, good_real};
+use crate::abi::*;
+use crate::exports as x;
+use crate::state_machine::Call;
+use crate::{BaseType, Causality, Enumeration, Integer, Kind, Model, Real, Variable};
 use std::marker::PhantomData;
-
-pub mod state;
-pub mod threads;
-
-/// A small deterministic generator (SplitMix64): a failing seed reproduces exactly.
-#[derive(Clone)]
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-
-    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> Option<&'a T> {
-        (!items.is_empty()).then(|| &items[self.below(items.len())])
-    }
-}
-
-/// The FMI 2.0 Co-Simulation states a correct importer can observe.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum S {
-    Instantiated,
-    Init,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
-
-/// Which functions the standard allows in which state (FMI 2.0, table in section 4.2.4).
-fn allowed(s: S, call: Call) -> bool {
-    use S::*;
-    match call {
-        Call::SetDebugLogging | Call::Reset | Call::FmuState => true,
-        Call::SetupExperiment | Call::EnterInitializationMode => s == Instantiated,
-        Call::ExitInitializationMode => s == Init,
-        Call::Terminate => matches!(s, StepComplete | StepFailed),
-        Call::Get | Call::GetDirectionalDerivative => s != Instantiated,
-        Call::Set | Call::SetRealInputDerivatives => {
-            matches!(s, Instantiated | Init | StepComplete)
-        }
-        Call::GetRealOutputDerivatives => {
-            matches!(s, StepComplete | StepFailed | Terminated | Error)
-        }
-        Call::DoStep => s == StepComplete,
-        Call::CancelStep => false,
-        Call::GetStatus => matches!(s, StepComplete | StepFailed | Terminated),
-    }
-}
-
-/// What the test knows about the instance: its state, its time, and parameters set to values
-/// that initialization must refuse.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Shadow {
-    pub state: S,
-    pub time: f64,
-    pub poisoned: Vec<u32>,
-}
-
-impl Shadow {
-    fn new() -> Self {
-        Shadow {
-            state: S::Instantiated,
-            time: 0.0,
-            poisoned: Vec::new(),
-        }
-    }
-}
 
 /// A parameter value initialization must refuse (e.g. a negative mass), per FMU.
 #[derive(Debug, Clone, Copy)]
 pub struct Poison {
     pub vr: u32,
     pub value: f64,
+}
+
+impl Poison {
+    /// `value` for the Real parameter `name` of `M`.
+    pub fn named<M: Model>(name: &str, value: f64) -> Self {
+        let variable = M::VARIABLES
+            .iter()
+            .find(|v| v.name == name && v.kind.base_type() == BaseType::Real)
+            .unwrap_or_else(|| panic!("{name} is no Real variable"));
+        Poison {
+            vr: variable.vr,
+            value,
+        }
+    }
 }
 
 /// Counts of what was exercised, to show the test covered what it claims.
@@ -124,119 +49,15 @@ pub struct Tally {
     pub error_states: u64,
 }
 
-/// The variables of `M`, sorted by what a caller may do with them.
-struct Table {
-    all: Vec<&'static Variable>,
-    /// Settable before initialization ends: parameters (fixed or tunable) and inputs.
-    initial: Vec<&'static Variable>,
-    /// Settable while stepping: inputs and tunable parameters.
-    running: Vec<&'static Variable>,
-    /// Never settable: outputs, locals, calculated parameters, constants.
-    never: Vec<&'static Variable>,
-    outputs: Vec<u32>,
-    inputs: Vec<u32>,
-}
-
-impl Table {
-    fn of<M: Model>() -> Self {
-        let all: Vec<_> = M::VARIABLES.iter().collect();
-        let is_param = |v: &Variable| {
-            v.causality == Causality::Parameter
-                && matches!(v.variability, Variability::Fixed | Variability::Tunable)
-        };
-        let initial = all
-            .iter()
-            .copied()
-            .filter(|v| is_param(v) || v.causality == Causality::Input)
-            .collect();
-        let running = all
-            .iter()
-            .copied()
-            .filter(|v| {
-                v.causality == Causality::Input
-                    || (is_param(v) && v.variability == Variability::Tunable)
-            })
-            .collect();
-        let never = all
-            .iter()
-            .copied()
-            .filter(|v| !is_param(v) && v.causality != Causality::Input)
-            .collect();
-        let real_vrs = |c: Causality| {
-            all.iter()
-                .filter(|v| v.causality == c && v.kind.base_type() == BaseType::Real)
-                .map(|v| v.vr)
-                .collect()
-        };
-        Table {
-            outputs: real_vrs(Causality::Output),
-            inputs: real_vrs(Causality::Input),
-            all,
-            initial,
-            running,
-            never,
-        }
-    }
-
-    fn vrs(&self, base: BaseType) -> Vec<u32> {
-        let mut vrs: Vec<u32> = self
-            .all
-            .iter()
-            .filter(|v| v.kind.base_type() == base)
-            .map(|v| v.vr)
-            .collect();
-        vrs.dedup();
-        vrs
-    }
-
-    /// A value reference no variable of `base` has.
-    fn unknown_vr(&self, base: BaseType, rng: &mut Rng) -> u32 {
-        let used = self.vrs(base);
-        loop {
-            let vr = match rng.below(3) {
-                0 => u32::MAX - rng.below(4) as u32,
-                1 => 1_000_000 + rng.below(1000) as u32,
-                _ => rng.below(64) as u32,
-            };
-            if !used.contains(&vr) {
-                return vr;
-            }
-        }
-    }
-}
-
-/// A value a correct importer might set: near the start value, inside the declared range.
-fn good_real(v: &Variable, rng: &mut Rng) -> f64 {
-    let Kind::Real {
-        min, max, start, ..
-    } = v.kind
-    else {
-        return 0.0;
-    };
-    let start = start.unwrap_or(0.0);
-    let raw = if v.causality == Causality::Input {
-        let scale = if start != 0.0 { start.abs() } else { 1.0 };
-        start + scale * (2.0 * rng.unit() - 1.0) * 0.5
-    } else if start.is_finite() {
-        start * (0.8 + 0.45 * rng.unit())
-    } else {
-        start
-    };
-    raw.clamp(
-        min.unwrap_or(f64::NEG_INFINITY),
-        max.unwrap_or(f64::INFINITY),
-    )
-}
-
 /// The driver: one instance of `M`, its FMU states, and what the test expects of both.
 pub struct Driver<M: Model> {
-    c: Fmi2Component,
+    c: fmi2Component,
     pub shadow: Shadow,
-    states: Vec<(Fmi2FmuState, Shadow)>,
+    states: Vec<(fmi2FMUstate, Shadow)>,
     serialized: Vec<(Vec<u8>, Shadow)>,
-    freed_states: Vec<Fmi2FmuState>,
+    freed_states: Vec<fmi2FMUstate>,
     foreign: Vec<Vec<u8>>,
-    table: Table,
+    table: Table<M>,
     poisons: Vec<Poison>,
     pub tally: Tally,
     rng: Rng,
@@ -244,40 +65,9 @@ pub struct Driver<M: Model> {
     _model: PhantomData<M>,
 }
 
-fn callbacks() -> Fmi2CallbackFunctions {
-    Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    }
-}
-
-/// A new instance of `M` as an importer makes one, without a logger (messages are kept).
-pub fn instantiate<M: Model>(name: &str) -> Fmi2Component {
-    let name = CString::new(name).unwrap();
-    let guid = CString::new(fmi_export::guid::<M>()).unwrap();
-    let callbacks = callbacks();
-    // SAFETY: valid NUL-terminated strings and a valid callback struct.
-    let c = unsafe {
-        x::instantiate::<M>(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            FMI2_FALSE,
-            FMI2_FALSE,
-        )
-    };
-    assert!(!c.is_null(), "fmi2Instantiate returned NULL");
-    c
-}
-
-const OK: c_int = Fmi2Status::Ok as c_int;
-const DISCARD: c_int = Fmi2Status::Discard as c_int;
-const ERROR: c_int = Fmi2Status::Error as c_int;
+const OK: fmi2Status = fmi2Status::OK;
+const DISCARD: fmi2Status = fmi2Status::DISCARD;
+const ERROR: fmi2Status = fmi2Status::ERROR;
 
 impl<M: Model> Driver<M> {
     /// `foreign` are serialized states of another FMU, to be refused.
@@ -289,7 +79,7 @@ impl<M: Model> Driver<M> {
             serialized: Vec::new(),
             freed_states: Vec::new(),
             foreign,
-            table: Table::of::<M>(),
+            table: Table::of(),
             poisons: poisons.to_vec(),
             tally: Tally::default(),
             rng: Rng::new(seed),
@@ -298,7 +88,7 @@ impl<M: Model> Driver<M> {
         }
     }
 
-    pub fn component(&self) -> Fmi2Component {
+    pub fn component(&self) -> fmi2Component {
         self.c
     }
 
@@ -313,10 +103,10 @@ impl<M: Model> Driver<M> {
     fn check(
         &mut self,
         what: String,
-        expect: &[c_int],
+        expect: &[fmi2Status],
         wrong_state: bool,
-        call: impl FnOnce() -> c_int,
-    ) -> c_int {
+        call: impl FnOnce() -> fmi2Status,
+    ) -> fmi2Status {
         let (before, _) = self.emitted();
         let status = call();
         self.tally.calls += 1;
@@ -349,7 +139,7 @@ impl<M: Model> Driver<M> {
     /// What a getter may answer: with a parameter initialization refuses (during initialization
     /// or in the Error state it led to), computed values cannot be had, and saying so
     /// (fmi2Error) is right.
-    fn computable(&self) -> &'static [c_int] {
+    fn computable(&self) -> &'static [fmi2Status] {
         let init_or_error = matches!(self.shadow.state, S::Init | S::Error);
         if init_or_error && !self.shadow.poisoned.is_empty() {
             &[OK, ERROR]
@@ -359,7 +149,7 @@ impl<M: Model> Driver<M> {
     }
 
     /// A call that must be refused: fmi2Error, a message, and no change of state.
-    fn refused(&mut self, what: String, wrong_state: bool, call: impl FnOnce() -> c_int) {
+    fn refused(&mut self, what: String, wrong_state: bool, call: impl FnOnce() -> fmi2Status) {
         self.tally.illegal += 1;
         self.check(what, &[ERROR], wrong_state, call);
     }
@@ -369,9 +159,9 @@ impl<M: Model> Driver<M> {
         &mut self,
         call: Call,
         what: String,
-        ok: &[c_int],
-        body: impl FnOnce() -> c_int,
-    ) -> Option<c_int> {
+        ok: &[fmi2Status],
+        body: impl FnOnce() -> fmi2Status,
+    ) -> Option<fmi2Status> {
         if allowed(self.shadow.state, call) {
             Some(self.check(what, ok, false, body))
         } else {
@@ -445,7 +235,7 @@ impl<M: Model> Driver<M> {
     fn exit_init(&mut self) {
         let c = self.c;
         let poisoned = !self.shadow.poisoned.is_empty();
-        let expect: &[c_int] = if poisoned { &[ERROR] } else { &[OK] };
+        let expect: &[fmi2Status] = if poisoned { &[ERROR] } else { &[OK] };
         // SAFETY: live component.
         let status = self.legal(
             Call::ExitInitializationMode,
@@ -529,7 +319,7 @@ impl<M: Model> Driver<M> {
 
     fn debug_logging(&mut self) {
         let c = self.c;
-        let on = c_int::from(self.rng.chance(0.3));
+        let on = fmi2Boolean::from(self.rng.chance(0.3));
         if self.rng.chance(0.3) {
             let bogus = [c"noSuchCategory".as_ptr()];
             // SAFETY: one valid C string.
@@ -572,11 +362,11 @@ impl<M: Model> Driver<M> {
         }
     }
 
-    fn set_good(&mut self, v: &'static Variable) {
+    fn set_good(&mut self, v: &'static Variable<M>) {
         let c = self.c;
         let vr = v.vr;
         let status = match v.kind {
-            Kind::Real { .. } => {
+            Kind::Real(..) => {
                 let value = good_real(v, &mut self.rng);
                 // SAFETY: one reference, one value.
                 self.legal(
@@ -586,7 +376,8 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_real::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::Integer { start, .. } | Kind::Enumeration { start, .. } => {
+            Kind::Integer(Integer { start, .. }, _)
+            | Kind::Enumeration(Enumeration { start, .. }, _) => {
                 let value = start.unwrap_or(1);
                 // SAFETY: one reference, one value.
                 self.legal(
@@ -596,8 +387,8 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_integer::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::Boolean { .. } => {
-                let value = c_int::from(self.rng.chance(0.5));
+            Kind::Boolean(..) => {
+                let value = fmi2Boolean::from(self.rng.chance(0.5));
                 // SAFETY: one reference, one value.
                 self.legal(
                     Call::Set,
@@ -606,7 +397,7 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_boolean::<M>(c, &vr, 1, &value) },
                 )
             }
-            Kind::String { .. } => {
+            Kind::String(..) => {
                 let value = c"text".as_ptr();
                 // SAFETY: one reference, one valid C string.
                 self.legal(
@@ -625,13 +416,13 @@ impl<M: Model> Driver<M> {
     /// An output, a local or (while stepping) a fixed parameter: never settable now.
     fn set_unsettable(&mut self, state: S) {
         let c = self.c;
-        let mut candidates: Vec<&'static Variable> = self.table.never.clone();
+        let mut candidates: Vec<&'static Variable<M>> = self.table.never.clone();
         if state == S::StepComplete {
             candidates.extend(
                 self.table
                     .initial
                     .iter()
-                    .filter(|v| !self.table.running.contains(v)),
+                    .filter(|v| !self.table.running.iter().any(|r| std::ptr::eq(*r, **v))),
             );
         }
         let candidates: Vec<_> = candidates
@@ -651,11 +442,11 @@ impl<M: Model> Driver<M> {
     }
 
     /// NaN, an infinite input, a value outside the declared range, an unknown reference.
-    fn set_bad_value(&mut self, v: &'static Variable) {
+    fn set_bad_value(&mut self, v: &'static Variable<M>) {
         let c = self.c;
         let wrong_state = !allowed(self.shadow.state, Call::Set);
         match v.kind {
-            Kind::Real { min, max, .. } => {
+            Kind::Real(Real { min, max, .. }, _) => {
                 let mut bad = vec![f64::NAN];
                 if v.causality == Causality::Input {
                     bad.extend([f64::INFINITY, f64::NEG_INFINITY]);
@@ -678,11 +469,11 @@ impl<M: Model> Driver<M> {
                     || unsafe { x::set_real::<M>(c, vrs.as_ptr(), 2, values.as_ptr()) },
                 );
             }
-            Kind::Integer { .. } | Kind::Enumeration { .. } => {
+            Kind::Integer(..) | Kind::Enumeration(..) => {
                 let value = match v.kind {
-                    Kind::Integer { max: Some(m), .. } if m < i32::MAX => m + 1,
-                    Kind::Integer { min: Some(m), .. } if m > i32::MIN => m - 1,
-                    Kind::Enumeration { .. } => [0, -7, i32::MAX][self.rng.below(3)],
+                    Kind::Integer(Integer { max: Some(m), .. }, _) if m < i32::MAX => m + 1,
+                    Kind::Integer(Integer { min: Some(m), .. }, _) if m > i32::MIN => m - 1,
+                    Kind::Enumeration(..) => [0, -7, i32::MAX][self.rng.below(3)],
                     _ => return,
                 };
                 let vr = v.vr;
@@ -695,7 +486,7 @@ impl<M: Model> Driver<M> {
             }
             _ => {
                 let vr = self.table.unknown_vr(v.kind.base_type(), &mut self.rng);
-                let value = FMI2_TRUE;
+                let value = fmi2True;
                 // SAFETY: one reference, one value.
                 self.refused(
                     format!("fmi2SetBoolean(unknown {vr})"),
@@ -749,7 +540,7 @@ impl<M: Model> Driver<M> {
         let n = vrs.len();
         let what = format!("fmi2Get{base:?}({vrs:?})");
         let ptr = vrs.as_ptr();
-        let run = |d: &mut Self, body: &mut dyn FnMut() -> c_int| {
+        let run = |d: &mut Self, body: &mut dyn FnMut() -> fmi2Status| {
             if bad {
                 let wrong = !allowed(d.shadow.state, Call::Get);
                 d.refused(what.clone(), wrong, body);
@@ -794,7 +585,7 @@ impl<M: Model> Driver<M> {
         let c = self.c;
         let update = !self.states.is_empty() && self.rng.chance(0.3);
         let at = self.rng.below(self.states.len());
-        let mut slot: Fmi2FmuState = if update {
+        let mut slot: fmi2FMUstate = if update {
             self.states[at].0
         } else {
             std::ptr::null_mut()
@@ -816,10 +607,10 @@ impl<M: Model> Driver<M> {
 
     /// A pointer that is not a live state of this instance: a freed one (unless its address
     /// was reused by a newer state), else an address no allocation returns.
-    fn stale_state(&self) -> Fmi2FmuState {
-        let live = |p: &Fmi2FmuState| self.states.iter().any(|(s, _)| s == p);
+    fn stale_state(&self) -> fmi2FMUstate {
+        let live = |p: &fmi2FMUstate| self.states.iter().any(|(s, _)| s == p);
         let stale = self.freed_states.iter().rev().find(|p| !live(p));
-        stale.copied().unwrap_or(0x40usize as Fmi2FmuState)
+        stale.copied().unwrap_or(0x40usize as fmi2FMUstate)
     }
 
     fn set_state(&mut self) {
@@ -891,7 +682,7 @@ impl<M: Model> Driver<M> {
         {
             return;
         }
-        let mut bytes = vec![0 as Fmi2Byte; size];
+        let mut bytes = vec![0 as fmi2Byte; size];
         if self.rng.chance(0.2) && size > 1 {
             // SAFETY: the buffer holds `size` bytes; the FMU is told one byte fewer.
             self.refused(
@@ -924,7 +715,7 @@ impl<M: Model> Driver<M> {
         };
         if self.rng.chance(0.5) {
             let damaged = damage(&bytes, &self.foreign, &mut self.rng);
-            let mut out: Fmi2FmuState = std::ptr::null_mut();
+            let mut out: fmi2FMUstate = std::ptr::null_mut();
             // SAFETY: `damaged.len()` readable bytes and a valid out-pointer.
             self.refused(
                 format!("fmi2DeSerializeFMUstate({} damaged bytes)", damaged.len()),
@@ -941,7 +732,7 @@ impl<M: Model> Driver<M> {
             assert!(out.is_null(), "a refused state is not handed out");
             return;
         }
-        let mut out: Fmi2FmuState = std::ptr::null_mut();
+        let mut out: fmi2FMUstate = std::ptr::null_mut();
         // SAFETY: `bytes.len()` readable bytes and a valid out-pointer.
         if self
             .legal(
@@ -1001,7 +792,7 @@ impl<M: Model> Driver<M> {
             return;
         }
         let mut time = f64::NAN;
-        let kind = 2; // fmi2LastSuccessfulTime
+        let kind = fmi2StatusKind::LAST_SUCCESSFUL_TIME;
         // SAFETY: a valid out-pointer.
         let status = self.legal(
             Call::GetStatus,
@@ -1088,108 +879,4 @@ fn damage(bytes: &[u8], foreign: &[Vec<u8>], rng: &mut Rng) -> Vec<u8> {
         out.push(0);
     }
     out
-}
-
-/// A fixed legal run (initialize, then steps with a pattern of input values), returning the
-/// bits of every Real output after each step: the fingerprint of "behaves as a new instance".
-pub fn reference_run<M: Model>(c: Fmi2Component, steps: usize) -> Vec<u64> {
-    let table = Table::of::<M>();
-    let ok = |status: c_int, what: &str| assert_eq!(status, OK, "{what}");
-    let mut bits = Vec::new();
-    // SAFETY: `c` is a live component in the Instantiated state; arrays match their lengths.
-    unsafe {
-        ok(x::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), "setup");
-        ok(x::simple::<M>(c, Call::EnterInitializationMode), "enter");
-        ok(x::simple::<M>(c, Call::ExitInitializationMode), "exit");
-        for n in 0..steps {
-            for (k, vr) in table.inputs.iter().enumerate() {
-                let value = 0.01 * ((n * 7 + k * 3) % 11) as f64 - 0.05;
-                ok(x::set_real::<M>(c, vr, 1, &value), "input");
-            }
-            ok(x::do_step::<M>(c, n as f64 * 1e-3, 1e-3, 0), "step");
-            let mut out = vec![0.0; table.outputs.len()];
-            ok(
-                x::get_real::<M>(c, table.outputs.as_ptr(), out.len(), out.as_mut_ptr()),
-                "get",
-            );
-            bits.extend(out.iter().map(|v| v.to_bits()));
-        }
-    }
-    bits
-}
-
-/// A state of another model (its GUID differs), in the format our FMUs write.
-pub fn foreign_states() -> Vec<Vec<u8>> {
-    let guid = "{00000000-0000-0000-0000-000000000000}";
-    vec![fmi_export::snapshot::encode(guid, &(1.0f64, 2u32)).unwrap()]
-}
-
-/// A serialized state of `M` after a short run, for the other FMU to refuse as foreign.
-pub fn serialized_state<M: Model>() -> Vec<u8> {
-    let c = instantiate::<M>("foreign");
-    reference_run::<M>(c, 3);
-    let mut state: Fmi2FmuState = std::ptr::null_mut();
-    let mut size = 0usize;
-    // SAFETY: live component and valid out-pointers.
-    let bytes = unsafe {
-        assert_eq!(x::get_fmu_state::<M>(c, &mut state), OK);
-        assert_eq!(x::serialized_fmu_state_size::<M>(c, state, &mut size), OK);
-        let mut bytes = vec![0 as Fmi2Byte; size];
-        assert_eq!(
-            x::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        x::free_instance::<M>(c);
-        bytes
-    };
-    bytes.into_iter().map(|b| b as u8).collect()
-}
-
-/// Steps of the run that tells a reset instance from a used one.
-const REFERENCE_STEPS: usize = 10;
-
-/// Drives `calls` random calls per seed; every `reset_every` calls, and at the end, resets the
-/// instance and checks that it then behaves bit for bit as a new one.
-pub fn fuzz<M: Model>(
-    seeds: std::ops::Range<u64>,
-    calls: u64,
-    poisons: &[Poison],
-    foreign: &[Vec<u8>],
-) -> Tally {
-    let fresh = {
-        let c = instantiate::<M>("fresh");
-        let bits = reference_run::<M>(c, REFERENCE_STEPS);
-        // SAFETY: live component, not used afterwards.
-        unsafe { x::free_instance::<M>(c) };
-        bits
-    };
-    let mut total = Tally::default();
-    for seed in seeds {
-        let mut driver = Driver::<M>::new(seed, poisons, foreign.to_vec());
-        let mut done = 0;
-        while done < calls {
-            driver.step_random();
-            done += 1;
-            if done % 5000 == 0 || done == calls {
-                driver.reset();
-                assert_eq!(
-                    reference_run::<M>(driver.component(), REFERENCE_STEPS),
-                    fresh,
-                    "seed {seed}: after fmi2Reset"
-                );
-                driver.shadow.state = S::StepComplete;
-                driver.shadow.time = (REFERENCE_STEPS - 1) as f64 * 1e-3 + 1e-3;
-            }
-        }
-        let t = &driver.tally;
-        total.calls += t.calls;
-        total.illegal += t.illegal;
-        total.steps += t.steps;
-        total.discards += t.discards;
-        total.restores += t.restores;
-        total.resets += t.resets;
-        total.error_states += t.error_states;
-        driver.free();
-    }
-    total
 }

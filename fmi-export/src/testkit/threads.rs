@@ -1,19 +1,19 @@
 //! Many instances of one FMU stepped from two threads at once must give, bit for bit, what each
 //! gives alone: no state shared between instances, no dependence on the interleaving.
 
-use super::{Rng, instantiate};
-use fmi_export::abi::*;
-use fmi_export::exports as x;
-use fmi_export::state_machine::Call;
-use fmi_export::{Causality, Kind, Model, Variability};
-use std::ffi::c_int;
+use super::rng::Rng;
+use super::run::instantiate;
+use crate::abi::*;
+use crate::exports as x;
+use crate::state_machine::Call;
+use crate::{Causality, Kind, Model, Real, Variability};
 use std::marker::PhantomData;
 
-const OK: c_int = Fmi2Status::Ok as c_int;
+const OK: fmi2Status = fmi2Status::OK;
 
 /// One instance with its own parameters and input pattern, advanced one step at a time.
 struct Run<M: Model> {
-    c: Fmi2Component,
+    c: fmi2Component,
     seed: u64,
     step: usize,
     outputs: Vec<u32>,
@@ -30,15 +30,17 @@ impl<M: Model> Run<M> {
     fn new(seed: u64) -> Self {
         let c = instantiate::<M>(&format!("instance{seed}"));
         let mut rng = Rng::new(seed);
-        let real = |v: &&fmi_export::Variable| matches!(v.kind, Kind::Real { .. });
         // A few fixed parameters a little off their defaults, different for each instance.
-        for v in M::VARIABLES.iter().filter(real) {
-            let Kind::Real {
-                start: Some(start),
-                min,
-                max,
-                ..
-            } = v.kind
+        for v in M::VARIABLES {
+            let Kind::Real(
+                Real {
+                    start: Some(start),
+                    min,
+                    max,
+                    ..
+                },
+                _,
+            ) = v.kind
             else {
                 continue;
             };
@@ -64,7 +66,7 @@ impl<M: Model> Run<M> {
         let vrs = |causality: Causality| {
             M::VARIABLES
                 .iter()
-                .filter(|v| v.causality == causality && matches!(v.kind, Kind::Real { .. }))
+                .filter(|v| v.causality == causality && matches!(v.kind, Kind::Real(..)))
                 .map(|v| v.vr)
                 .collect()
         };
