@@ -1,8 +1,12 @@
-//! The packager: builds the FMU cdylibs and writes `.fmu` archives, usable as a library so the
-//! tests package exactly what `cargo xtask fmu` ships.
+//! The packager: builds the FMU cdylibs for every platform and writes `.fmu` archives, usable as
+//! a library so the tests package exactly what `cargo xtask fmu` ships.
 
 pub mod bench;
+pub mod darwin;
 pub mod documentation;
 pub mod package;
+pub mod platform;
+pub mod toolchain;
 
-pub use package::{FmuSpec, Options, build_fmus, fmus, workspace_root};
+pub use package::{FmuSpec, Options, build_fmus, fmus, target_dir, workspace_root};
+pub use platform::Platform;

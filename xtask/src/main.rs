@@ -1,21 +1,25 @@
-//! `cargo xtask fmu [--debug] [--out-dir DIR] [--extra-binary [FMU:]PLATFORM=PATH ...]`
+//! `cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR] [--extra-binary [FMU:]PLATFORM=PATH ...]`
 
 use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
-use xtask::{Options, build_fmus};
+use xtask::{Options, build_fmus, platform};
 
 const USAGE: &str = "\
-usage: cargo xtask fmu [--debug] [--out-dir DIR] [--extra-binary [FMU:]PLATFORM=PATH ...]
+usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
+                       [--extra-binary [FMU:]PLATFORM=PATH ...]
 
        cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE]
 
-Builds the FMU libraries and writes target/fmu/QuarterCar.fmu and target/fmu/SuspensionController.fmu.
+Builds the FMU libraries and writes target/fmu/QuarterCar.fmu and target/fmu/SuspensionController.fmu,
+each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64).
+  --platform LIST             build only these platforms, e.g. linux64 or linux64,win64 (default: all)
   --debug                     package debug builds instead of release builds
   --out-dir DIR               write the .fmu files to DIR (default: target/fmu)
   --extra-binary [FMU:]PLATFORM=PATH
                               add a binary built elsewhere, e.g. win64=build/QuarterCar.dll or
                               SuspensionController:darwin64=out/SuspensionController.dylib
-                              (FMU defaults to the file's stem)
+                              (FMU defaults to the file's stem); it replaces a built binary of
+                              the same platform
 
 bench measures the master, the FMUs and fmpy side by side (see BENCHMARKS.md).";
 
@@ -34,6 +38,10 @@ fn main() -> Result<()> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--debug" => options.release = false,
+            "--platform" => {
+                options.platforms =
+                    platform::parse_list(&args.next().context("--platform needs a list")?)?
+            }
             "--out-dir" => {
                 options.out_dir = Some(PathBuf::from(
                     args.next().context("--out-dir needs a folder")?,

@@ -1,11 +1,15 @@
-//! Building the cdylibs and zipping them with their modelDescription.xml and documentation.
+//! Building the cdylibs for every platform and zipping them with their modelDescription.xml and
+//! documentation.
 
 use anyhow::{Context, Result, bail};
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::str::FromStr;
 use zip::write::SimpleFileOptions;
+
+use crate::platform::{Platform, extension};
+use crate::toolchain;
 
 /// One FMU the workspace ships.
 pub struct FmuSpec {
@@ -73,16 +77,6 @@ impl FromStr for ExtraBinary {
     }
 }
 
-/// The shared-library extension FMI 2.0 prescribes for a platform folder.
-fn extension(platform: &str) -> Option<&'static str> {
-    match platform {
-        "linux64" | "linux32" => Some("so"),
-        "win64" | "win32" => Some("dll"),
-        "darwin64" => Some("dylib"),
-        _ => None,
-    }
-}
-
 impl ExtraBinary {
     /// Whether this binary belongs in the FMU `model_identifier`: named so, or with that stem.
     fn belongs_to(&self, model_identifier: &str) -> bool {
@@ -101,6 +95,10 @@ pub struct Options {
     pub release: bool,
     /// Default: `<target>/fmu`.
     pub out_dir: Option<PathBuf>,
+    /// The platforms to build (default: all of them, as the archives ship).
+    pub platforms: Vec<Platform>,
+    /// Binaries built elsewhere; one for a platform that is also built takes the built one's
+    /// place in its FMU.
     pub extra_binaries: Vec<ExtraBinary>,
 }
 
@@ -109,6 +107,7 @@ impl Default for Options {
         Options {
             release: true,
             out_dir: None,
+            platforms: Platform::ALL.to_vec(),
             extra_binaries: Vec::new(),
         }
     }
@@ -122,7 +121,8 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_default()
 }
 
-fn target_dir() -> PathBuf {
+/// The target folder: `$CARGO_TARGET_DIR` (relative to the workspace) or `target`.
+pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .map(|dir| {
@@ -135,7 +135,8 @@ fn target_dir() -> PathBuf {
         .unwrap_or_else(|| workspace_root().join("target"))
 }
 
-/// Builds every FMU library and writes one `.fmu` per model; returns their paths.
+/// Builds every FMU library for every platform of `options` and writes one `.fmu` per model;
+/// returns their paths.
 pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
     let specs = fmus();
     for extra in &options.extra_binaries {
@@ -146,7 +147,11 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
             );
         }
     }
-    cargo_build(&specs, options.release)?;
+    let packages: Vec<&str> = specs.iter().map(|spec| spec.package).collect();
+    let libraries: Vec<&str> = specs.iter().map(|spec| spec.library).collect();
+    for &platform in &options.platforms {
+        toolchain::build(platform, &packages, &libraries, options.release)?;
+    }
     let profile = if options.release { "release" } else { "debug" };
     let out_dir = options
         .out_dir
@@ -156,43 +161,36 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
     specs
         .iter()
         .map(|spec| {
-            let library = target_dir()
-                .join(profile)
-                .join(format!("lib{}.so", spec.library));
-            let extras: Vec<&ExtraBinary> = options
-                .extra_binaries
-                .iter()
-                .filter(|e| e.belongs_to(spec.model_identifier))
-                .collect();
+            let binaries = binaries_of(spec, options, profile);
             let path = out_dir.join(format!("{}.fmu", spec.model_identifier));
-            write_fmu(spec, &library, &extras, &path)?;
+            write_fmu(spec, &binaries, &path)?;
             Ok(path)
         })
         .collect()
 }
 
-fn cargo_build(specs: &[FmuSpec], release: bool) -> Result<()> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(workspace_root())
-        .arg("build")
-        .arg("--quiet");
-    if release {
-        command.arg("--release");
+/// The binaries of one FMU by platform folder: the ones built, then the extra ones (which
+/// replace a built one of the same folder).
+fn binaries_of(spec: &FmuSpec, options: &Options, profile: &str) -> BTreeMap<String, PathBuf> {
+    let target = target_dir();
+    let mut binaries: BTreeMap<String, PathBuf> = options
+        .platforms
+        .iter()
+        .map(|p| {
+            let built = p.built_library(&target, profile, spec.library);
+            (p.folder().to_owned(), built)
+        })
+        .collect();
+    for extra in &options.extra_binaries {
+        if extra.belongs_to(spec.model_identifier) {
+            binaries.insert(extra.platform.clone(), extra.path.clone());
+        }
     }
-    for spec in specs {
-        command.args(["--package", spec.package]);
-    }
-    let status = command.status().context("running cargo build")?;
-    if !status.success() {
-        bail!("cargo build of the FMU libraries failed ({status})");
-    }
-    Ok(())
+    binaries
 }
 
 /// Writes one archive. Entries carry a fixed timestamp so the same sources give the same bytes.
-fn write_fmu(spec: &FmuSpec, library: &Path, extras: &[&ExtraBinary], path: &Path) -> Result<()> {
+fn write_fmu(spec: &FmuSpec, binaries: &BTreeMap<String, PathBuf>, path: &Path) -> Result<()> {
     let xml = (spec.model_description)()
         .with_context(|| format!("{}: modelDescription.xml", spec.model_identifier))?;
     let docs = (spec.documentation)()?;
@@ -210,21 +208,12 @@ fn write_fmu(spec: &FmuSpec, library: &Path, extras: &[&ExtraBinary], path: &Pat
         Ok(())
     };
     add("modelDescription.xml", xml.as_bytes())?;
-    let binary =
-        std::fs::read(library).with_context(|| format!("reading {}", library.display()))?;
-    add(
-        &format!("binaries/linux64/{}.so", spec.model_identifier),
-        &binary,
-    )?;
-    for extra in extras {
-        let bytes = std::fs::read(&extra.path)
-            .with_context(|| format!("reading {}", extra.path.display()))?;
-        let ext = extension(&extra.platform).unwrap_or("so");
+    for (folder, library) in binaries {
+        let bytes =
+            std::fs::read(library).with_context(|| format!("reading {}", library.display()))?;
+        let ext = extension(folder).unwrap_or("so");
         add(
-            &format!(
-                "binaries/{}/{}.{ext}",
-                extra.platform, spec.model_identifier
-            ),
+            &format!("binaries/{folder}/{}.{ext}", spec.model_identifier),
             &bytes,
         )?;
     }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::package::{Options, build_fmus, workspace_root};
+use crate::platform::Platform;
 
 /// Paths of everything measured.
 #[derive(Debug, Clone)]
@@ -26,8 +27,11 @@ pub struct Binaries {
 
 /// Builds everything into the target folder (`$CARGO_TARGET_DIR` or `target`).
 pub fn build(fmu_dir: &Path) -> Result<Binaries> {
+    // The bench loads the FMUs on this machine: the other platforms' binaries would only cost
+    // build time.
     let fmus = build_fmus(&Options {
         out_dir: Some(fmu_dir.to_path_buf()),
+        platforms: vec![Platform::Linux64],
         ..Options::default()
     })?;
     let fmu = |stem: &str| {
