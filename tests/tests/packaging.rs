@@ -1,9 +1,9 @@
-//! The archives `cargo xtask fmu` writes: layout, binaries, documentation, extra platforms.
+//! The archives `cargo xtask fmu` writes: layout, documentation, extra platforms. What the
+//! binaries themselves declare is read in binaries.rs.
 
 use cross_tool_tests::fmus;
 use std::io::Read;
 use std::path::Path;
-use std::process::Command;
 
 fn entries(fmu: &Path) -> Vec<String> {
     let file = std::fs::File::open(fmu).unwrap();
@@ -33,6 +33,8 @@ fn each_archive_has_the_standard_layout_and_documents_every_variable() {
         for expected in [
             "modelDescription.xml",
             &format!("binaries/linux64/{id}.so"),
+            &format!("binaries/win64/{id}.dll"),
+            &format!("binaries/darwin64/{id}.dylib"),
             "documentation/index.html",
         ] {
             assert!(
@@ -53,49 +55,6 @@ fn each_archive_has_the_standard_layout_and_documents_every_variable() {
     }
 }
 
-/// The checklist: only the fmi2* functions are exported and nothing but the C runtime is needed.
-#[test]
-fn binaries_export_only_fmi2_functions_and_need_only_the_c_runtime() {
-    let fmus = fmus();
-    let dir = tempfile::tempdir().unwrap();
-    for (fmu, id) in [
-        (fmus.plant.as_ref().unwrap(), "QuarterCar"),
-        (&fmus.controller, "SuspensionController"),
-    ] {
-        let so = dir.path().join(format!("{id}.so"));
-        std::fs::write(&so, read_entry(fmu, &format!("binaries/linux64/{id}.so"))).unwrap();
-        let nm = Command::new("nm")
-            .args(["-D", "--defined-only"])
-            .arg(&so)
-            .output()
-            .unwrap();
-        let symbols: Vec<String> = String::from_utf8_lossy(&nm.stdout)
-            .lines()
-            .filter_map(|l| l.split_whitespace().nth(2).map(str::to_owned))
-            .collect();
-        assert_eq!(symbols.len(), 34, "{id}: {symbols:?}");
-        assert!(
-            symbols.iter().all(|s| s.starts_with("fmi2")),
-            "{id}: {symbols:?}"
-        );
-        let ldd = Command::new("ldd").arg(&so).output().unwrap();
-        for line in String::from_utf8_lossy(&ldd.stdout).lines() {
-            let library = line.split_whitespace().next().unwrap_or_default();
-            let runtime = [
-                "linux-vdso",
-                "libgcc_s",
-                "libm.",
-                "libc.",
-                "/lib64/ld-linux",
-            ];
-            assert!(
-                runtime.iter().any(|r| library.starts_with(r)),
-                "{id} needs {library}"
-            );
-        }
-    }
-}
-
 #[test]
 fn extra_binaries_for_other_platforms_are_added_by_name() {
     let dir = tempfile::tempdir().unwrap();
@@ -111,6 +70,7 @@ fn extra_binaries_for_other_platforms_are_added_by_name() {
                 .parse()
                 .unwrap(),
         ],
+        platforms: vec![xtask::Platform::Linux64],
         ..xtask::Options::default()
     };
     let written = xtask::build_fmus(&options).unwrap();
@@ -129,6 +89,34 @@ fn extra_binaries_for_other_platforms_are_added_by_name() {
     assert!(!entries(plant).iter().any(|n| n.contains("darwin64")));
     assert_eq!(
         read_entry(controller, "binaries/darwin64/SuspensionController.dylib"),
+        b"built elsewhere"
+    );
+}
+
+#[test]
+fn an_extra_binary_replaces_the_built_one_of_its_platform() {
+    let dir = tempfile::tempdir().unwrap();
+    let so = dir.path().join("QuarterCar.so");
+    std::fs::write(&so, b"built elsewhere").unwrap();
+    let options = xtask::Options {
+        out_dir: Some(dir.path().join("fmu")),
+        platforms: vec![xtask::Platform::Linux64],
+        extra_binaries: vec![format!("linux64={}", so.display()).parse().unwrap()],
+        ..xtask::Options::default()
+    };
+    let written = xtask::build_fmus(&options).unwrap();
+    let plant = written
+        .iter()
+        .find(|p| p.ends_with("QuarterCar.fmu"))
+        .unwrap();
+    let names = entries(plant);
+    assert_eq!(
+        names.iter().filter(|n| n.starts_with("binaries/")).count(),
+        1,
+        "{names:?}"
+    );
+    assert_eq!(
+        read_entry(plant, "binaries/linux64/QuarterCar.so"),
         b"built elsewhere"
     );
 }
