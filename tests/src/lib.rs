@@ -120,36 +120,67 @@ pub fn python_json(script_name: &str, args: &[&str]) -> Result<serde_json::Value
 /// The `qcar` binary of this checkout, built (release) once per test process.
 pub fn qcar() -> &'static Path {
     static QCAR: OnceLock<PathBuf> = OnceLock::new();
+    QCAR.get_or_init(|| match build_qcar(None) {
+        Ok(path) => path,
+        Err(error) => panic!("{error:#}"),
+    })
+}
+
+/// `qcar.exe` for 64-bit Windows (x86_64-pc-windows-gnu, linked by mingw-w64), built (release)
+/// once per test process.
+pub fn qcar_windows() -> &'static Path {
+    static QCAR: OnceLock<PathBuf> = OnceLock::new();
     QCAR.get_or_init(|| {
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let root = xtask::workspace_root();
-        let status = Command::new(cargo)
-            .current_dir(&root)
-            .args([
-                "build",
-                "--quiet",
-                "--release",
-                "--package",
-                "master",
-                "--bin",
-                "qcar",
-            ])
-            .status();
-        match status {
-            Ok(s) if s.success() => {}
-            other => panic!("building qcar failed: {other:?}"),
+        let built = system_tool(xtask::toolchain::MINGW_GCC, "gcc-mingw-w64-x86-64")
+            .and_then(|_| build_qcar(Some(WINDOWS_TARGET)));
+        match built {
+            Ok(path) => path,
+            Err(error) => panic!("{error:#}"),
         }
-        let target = std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .map(|dir| {
-                if dir.is_relative() {
-                    root.join(dir)
-                } else {
-                    dir
-                }
-            })
-            .unwrap_or_else(|| root.join("target"));
-        target.join("release").join("qcar")
+    })
+}
+
+/// The Rust target of the win64 binaries.
+pub const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
+
+fn build_qcar(target: Option<&str>) -> Result<PathBuf> {
+    let mut command = Command::new(xtask::toolchain::cargo());
+    command.current_dir(xtask::workspace_root()).args([
+        "build",
+        "--quiet",
+        "--release",
+        "--package",
+        "master",
+        "--bin",
+        "qcar",
+    ]);
+    if let Some(target) = target {
+        command.args(["--target", target]);
+    }
+    let status = command.status().context("running cargo build for qcar")?;
+    if !status.success() {
+        bail!(
+            "building qcar{} failed ({status})",
+            target.map(|t| format!(" for {t}")).unwrap_or_default()
+        );
+    }
+    let dir = match target {
+        Some(target) => xtask::target_dir().join(target).join("release"),
+        None => xtask::target_dir().join("release"),
+    };
+    Ok(dir.join(if target == Some(WINDOWS_TARGET) {
+        "qcar.exe"
+    } else {
+        "qcar"
+    }))
+}
+
+/// A program of the system (on PATH) that a cross-tool test drives, or what to install.
+pub fn system_tool(name: &str, debian_package: &str) -> Result<PathBuf> {
+    xtask::toolchain::find_on_path(name).with_context(|| {
+        format!(
+            "{name} is not installed: `apt-get install {debian_package}` (bash .ci/run installs              it)"
+        )
     })
 }
 
