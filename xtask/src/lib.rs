@@ -2,6 +2,7 @@
 //! a library so the tests package exactly what `cargo xtask fmu` ships.
 
 pub mod bench;
+pub mod cross_check;
 pub mod darwin;
 pub mod documentation;
 pub mod package;

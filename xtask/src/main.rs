@@ -2,11 +2,13 @@
 
 use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
-use xtask::{Options, build_fmus, platform};
+use xtask::{Options, build_fmus, platform, workspace_root};
 
 const USAGE: &str = "\
 usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
                        [--extra-binary [FMU:]PLATFORM=PATH ...]
+
+       cargo xtask cross-check --out DIR [--platform LIST]
 
        cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE]
 
@@ -21,6 +23,10 @@ each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwi
                               (FMU defaults to the file's stem); it replaces a built binary of
                               the same platform
 
+cross-check writes DIR/fmus/2.0/cs/<platform>/qcar/<version>/<Model>/ for the FMI cross-check:
+the packaged FMU, its inputs, the reference computed by qcar simulate, the options, a ReadMe and
+the scripts that reproduce the reference.
+
 bench measures the master, the FMUs and fmpy side by side (see BENCHMARKS.md).";
 
 fn main() -> Result<()> {
@@ -28,6 +34,7 @@ fn main() -> Result<()> {
     match args.next().as_deref() {
         Some("fmu") => {}
         Some("bench") => return xtask::bench::main(args),
+        Some("cross-check") => return cross_check(args),
         Some("-h" | "--help") | None => {
             println!("{USAGE}");
             return Ok(());
@@ -67,4 +74,64 @@ fn main() -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `cargo xtask cross-check --out DIR [--platform LIST]`: packages the FMUs, builds qcar and
+/// writes the cross-check folders.
+fn cross_check(mut args: impl Iterator<Item = String>) -> Result<()> {
+    let mut out = None;
+    let mut platforms = xtask::Platform::ALL.to_vec();
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => out = Some(PathBuf::from(args.next().context("--out needs a folder")?)),
+            "--platform" => {
+                platforms = platform::parse_list(&args.next().context("--platform needs a list")?)?
+            }
+            other => bail!("unknown option `{other}`\n\n{USAGE}"),
+        }
+    }
+    let out = out.context("cross-check needs --out DIR")?;
+    let fmus = build_fmus(&Options {
+        out_dir: Some(xtask::target_dir().join("cross-check-fmus")),
+        platforms: platforms.clone(),
+        ..Options::default()
+    })?;
+    let find = |stem: &str| {
+        fmus.iter()
+            .find(|p| p.file_stem().is_some_and(|s| s == stem))
+            .cloned()
+            .with_context(|| format!("{stem}.fmu was not packaged"))
+    };
+    let request = xtask::cross_check::Request {
+        out,
+        plant: find("QuarterCar")?,
+        controller: find("SuspensionController")?,
+        qcar: build_qcar()?,
+        platforms,
+    };
+    for dir in xtask::cross_check::write(&request)? {
+        println!("wrote {}", dir.display());
+    }
+    Ok(())
+}
+
+/// The release `qcar` of this checkout, which computes the references.
+fn build_qcar() -> Result<PathBuf> {
+    let status = std::process::Command::new(xtask::toolchain::cargo())
+        .current_dir(workspace_root())
+        .args([
+            "build",
+            "--quiet",
+            "--release",
+            "--package",
+            "master",
+            "--bin",
+            "qcar",
+        ])
+        .status()
+        .context("running cargo build for qcar")?;
+    if !status.success() {
+        bail!("building qcar failed ({status})");
+    }
+    Ok(xtask::target_dir().join("release").join("qcar"))
 }
