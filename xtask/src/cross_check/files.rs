@@ -124,8 +124,9 @@ pub fn readme(model: &Model, platform: Platform, version: &str) -> String {
              cross-check test)."
         }
         Platform::Win64 => {
-            "The reference was computed with the linux64 binary; the project's tests run the \
-             win64 binaries under wine and find the same results to 1e-12 relative."
+            "The reference was computed with the linux64 binary; the project's tests run both \
+             win64 binaries under wine (qcar.exe on the coupled skyhook_step experiment) and \
+             find the Linux results to 1e-12 relative."
         }
         Platform::Darwin64 => {
             "The reference was computed with the linux64 binary; the darwin64 binary \
