@@ -14,6 +14,7 @@ pub use modeldesc;
 pub use fmi_abi::fmi2 as abi;
 
 pub mod describe;
+pub mod error;
 pub mod exports;
 pub mod guid;
 pub mod instance;

@@ -1,10 +1,10 @@
 //! What an FMU crate implements: its variables, equations and state, and nothing of FMI's C ABI.
 
+pub use crate::error::{ModelError, ModelResult};
 use crate::logging::Log;
 use crate::variables::Variable;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
-use thiserror::Error;
 
 /// The static facts about a model that go into modelDescription.xml and are checked at
 /// instantiation.
@@ -41,30 +41,6 @@ pub struct DefaultExperiment {
     pub tolerance: Option<f64>,
 }
 
-/// Why a model refused a call. The export layer turns it into fmi2Error (or the status given) and
-/// a log message, so the message should name the variable and the value at fault.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ModelError {
-    /// The call is not valid now (bad value, unsupported request): fmi2Error.
-    #[error("{0}")]
-    Invalid(String),
-    /// A step that cannot be taken (fmi2Discard): the master may retry with a smaller step.
-    #[error("{0}")]
-    Discard(String),
-    /// The model cannot go on at all (fmi2Fatal).
-    #[error("{0}")]
-    Fatal(String),
-}
-
-impl ModelError {
-    /// fmi2Error with the message of `error` (a string, or any library error).
-    pub fn invalid(error: impl std::fmt::Display) -> Self {
-        Self::Invalid(error.to_string())
-    }
-}
-
-/// Results are `Result<T, ModelError>` throughout.
-pub type ModelResult<T> = Result<T, ModelError>;
 
 /// A Co-Simulation model. The export layer owns the FMI state machine, the value-reference
 /// checks (type, causality, variability against [`Model::VARIABLES`]), logging, FMU state and the

@@ -8,6 +8,9 @@
 use std::fmt::Write;
 use std::path::Path;
 
+use fmu_controller::laws::FullState;
+use fmu_plant::model::Params;
+
 use crate::metrics::RunMetrics;
 use crate::metrics::run::WindowMetrics;
 
@@ -175,28 +178,40 @@ fn intro(md: &mut String, runs: &[ReportRun], plant: &Path, controller: &Path) {
         md,
         "# The thesis's Chapter 4, reproduced by `qcar thesis`\n"
     );
+    let Params { vehicle: v, g, .. } = Params::default();
     let _ = writeln!(
         md,
         "What was run: {} runs of the five experiments of Chapter 4, each an experiment file \
          under `experiments/` (also runnable alone with `qcar run`), coupled by Gauss-Seidel at \
          a 1 ms communication step for 50 s. Road: a step up of h at 1 s and down of h at \
-         25 s. Vehicle: the default parameters of the plant FMU (ms = 300 kg, mu = 60 kg, \
-         ks = 16000 N/m, bs = 1000 N s/m, kt = 190000 N/m, bt = 10 N s/m, g = 9.81 m/s^2); \
+         25 s. Vehicle: the default parameters of the plant FMU (ms = {} kg, mu = {} kg, \
+         ks = {} N/m, bs = {} N s/m, kt = {} N/m, bt = {} N s/m, g = {g} m/s^2); \
          the thesis's own parameter table is not public, so its numbers are anchors for order \
          and mechanism, not values to fit.\n",
-        runs.len()
+        runs.len(),
+        v.ms,
+        v.mu,
+        v.ks,
+        v.bs,
+        v.kt,
+        v.bt,
     );
+    let gains = FullState::DEFAULT;
     let _ = writeln!(
         md,
         "- Linear plant: tire_liftoff = spring_lift = false; nonlinear: both true (the road \
          only pushes, the coil can leave its seat).\n\
          - Full active: the controller's full_state law (thesis eq. 2-17) with its default \
-         gains k1 = 9610 N/m, k2 = -958 N s/m, k3 = 9350 N/m, k4 = 23.7 N s/m (the LQR design \
+         gains k1 = {} N/m, k2 = {} N s/m, k3 = {} N/m, k4 = {} N s/m (the LQR design \
          for the default vehicle, rounded).\n\
          - Skyhook: F = kb*zs' (eq. 2-18); experiment 4.4 uses kb = -15000 N s/m (the thesis \
          does not say which gain its figure 4-12 used; this is its largest).\n\
          - Passive: no controller, F = 0 N.\n\
          - FMUs: plant `{}`, controller `{}`.\n",
+        gains.k1,
+        gains.k2,
+        gains.k3,
+        gains.k4,
         plant.display(),
         controller.display()
     );

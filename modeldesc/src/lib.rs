@@ -48,6 +48,7 @@
 //! # }
 //! ```
 
+mod error;
 pub mod lexical;
 pub mod read;
 pub mod types;

@@ -152,7 +152,7 @@ struct Bench {
 /// Where cargo builds: `$CARGO_TARGET_DIR` (relative to the workspace) or `target`, as the
 /// packager has it.
 fn target_dir() -> PathBuf {
-    let root = crate::package::workspace_root();
+    let root = crate::workspace::workspace_root();
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .map_or_else(|| root.join("target"), |dir| root.join(dir))

@@ -8,6 +8,7 @@ pub mod documentation;
 pub mod package;
 pub mod platform;
 pub mod toolchain;
+pub mod workspace;
 
 pub use package::{FmuSpec, Options, build_fmus, fmus, target_dir, workspace_root};
 pub use platform::Platform;

@@ -9,7 +9,8 @@ use std::str::FromStr;
 use zip::write::SimpleFileOptions;
 
 use crate::platform::{Platform, extension};
-use crate::toolchain;
+pub use crate::workspace::{target_dir, workspace_root};
+use crate::{darwin, toolchain};
 
 /// One FMU the workspace ships.
 pub struct FmuSpec {
@@ -113,28 +114,6 @@ impl Default for Options {
     }
 }
 
-/// The workspace's top folder.
-pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default()
-}
-
-/// The target folder: `$CARGO_TARGET_DIR` (relative to the workspace) or `target`.
-pub fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .map(|dir| {
-            if dir.is_relative() {
-                workspace_root().join(dir)
-            } else {
-                dir
-            }
-        })
-        .unwrap_or_else(|| workspace_root().join("target"))
-}
-
 /// Builds every FMU library for every platform of `options` and writes one `.fmu` per model;
 /// returns their paths.
 pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
@@ -150,7 +129,12 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
     let packages: Vec<&str> = specs.iter().map(|spec| spec.package).collect();
     let libraries: Vec<&str> = specs.iter().map(|spec| spec.library).collect();
     for &platform in &options.platforms {
-        toolchain::build(platform, &packages, &libraries, options.release)?;
+        match platform {
+            Platform::Darwin64 => darwin::build(&packages, &libraries, options.release)?,
+            Platform::Linux64 | Platform::Win64 => {
+                toolchain::build(platform, &packages, &libraries, options.release)?
+            }
+        }
     }
     let profile = if options.release { "release" } else { "debug" };
     let out_dir = options

@@ -1,6 +1,6 @@
 //! The cross builds of the FMU libraries: `cargo zigbuild` (zig of the project's venv,
 //! `xtask/requirements.txt`) for linux64's glibc floor, `cargo build` with mingw-w64 for win64,
-//! and darwin.rs's rust-lld link for darwin64.
+//! and the tools darwin.rs's rust-lld link for darwin64 uses.
 //!
 //! The tools are looked for before a build starts, so a machine without them gets one message
 //! naming what to install instead of a linker error half-way through.
@@ -10,7 +10,7 @@ use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::Command;
 
-use crate::package::workspace_root;
+use crate::workspace::workspace_root;
 use crate::platform::Platform;
 
 /// What to install when a cross tool is missing.
@@ -23,7 +23,8 @@ pub const INSTALL_HINT: &str = "run `bash .ci/run` once, or install by hand: \
 /// The mingw-w64 gcc that rustc's `x86_64-pc-windows-gnu` target links with.
 pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 
-/// Builds `packages` (cdylib crates, whose libraries are `libraries`) for `platform`.
+/// Builds `packages` (cdylib crates, whose libraries are `libraries`) for `platform` with cargo
+/// alone; darwin64 is linked by `darwin::build`, which uses the tools of this module.
 pub fn build(
     platform: Platform,
     packages: &[&str],
@@ -31,7 +32,7 @@ pub fn build(
     release: bool,
 ) -> Result<()> {
     let mut command = match platform {
-        Platform::Darwin64 => return crate::darwin::build(packages, libraries, release),
+        Platform::Darwin64 => bail!("darwin64 is built by darwin::build, not by cargo alone"),
         Platform::Linux64 => zigbuild_command()?,
         Platform::Win64 => mingw_command()?,
     };

@@ -12,7 +12,7 @@ use std::any::Any;
 use std::ffi::{CString, c_void};
 use std::sync::Arc;
 
-use super::abi::*;
+use fmi_abi::fmi2::*;
 use super::deferred::{DeferredInputs, unzip};
 use super::error::ImportError;
 use super::foreign_box::ForeignBox;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use libloading::Library;
 
-use super::abi::*;
+use fmi_abi::fmi2::*;
 use super::error::ImportError;
 
 /// Which optional function groups to resolve, from the capability flags of `<CoSimulation>`.

@@ -12,7 +12,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
-use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use fmi_abi::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 
 /// How many recent messages an instance keeps for error reports.
 const RECENT_CAPACITY: usize = 16;

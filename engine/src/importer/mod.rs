@@ -18,15 +18,14 @@
 //! ```
 //!
 //! The way through: [`archive`] unpacks (refusing entries that would escape), [`fmu`] reads and
-//! validates modelDescription.xml and finds the binary, [`library`] resolves the C functions of
-//! [`abi`], [`instance`] owns one component and checks every status, [`logger`] attributes the
+//! validates modelDescription.xml and finds the binary, [`library`] resolves the C functions (their
+//! types are `fmi_abi::fmi2`'s, shared with the export side), [`instance`] owns one component and checks every status, [`logger`] attributes the
 //! FMU's messages, [`ports`] derives the participant's ports and feedthrough.
 //!
 //! All `unsafe` of the master lives in this module, each block with the reason it is sound.
 //!
 //! [`Participant`]: crate::participant::Participant
 
-pub mod abi;
 pub mod archive;
 mod deferred;
 pub mod error;

@@ -1,7 +1,7 @@
 //! Where a variable's value lives in the model: the one binding the export layer reads and
 //! writes it through.
 
-use crate::model::ModelResult;
+use crate::error::ModelResult;
 
 /// How the export layer reads and writes one value of type `T` in a model `M`.
 ///

@@ -4,7 +4,7 @@ use super::access::Access;
 use super::attributes::Boolean;
 use super::kind::{BaseType, Kind};
 use super::variable::Variable;
-use crate::model::{ModelError, ModelResult};
+use crate::error::{ModelError, ModelResult};
 use modeldesc::Causality;
 
 /// The number of variables in `parts`: the length to give [`table`].

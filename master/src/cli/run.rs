@@ -40,6 +40,7 @@ pub struct Args {
 
 /// Runs `qcar run`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    refuse_an_fmu(&args.experiment)?;
     let mut experiment = Experiment::read(&args.experiment)?;
     if let Some(stop) = args.stop_time {
         experiment.stop_time = stop;
@@ -54,10 +55,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .output_file
         .clone()
         .unwrap_or_else(|| experiment.default_output_file());
-    if let Some(folder) = output.parent().filter(|f| !f.as_os_str().is_empty()) {
-        std::fs::create_dir_all(folder)
-            .with_context(|| format!("cannot create the folder {}", folder.display()))?;
-    }
+    super::output_folder::ensure(&output)?;
     let mut writer = CsvWriter::create(&output, experiment.recorded(), experiment.output_interval)?;
     let mut progress = Progress::new();
     let mut pacer = args.real_time.map(Pacer::real_time).transpose()?;
@@ -106,6 +104,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Err(error) => Err(error).with_context(|| kept_results(&output, progress.last_time)),
     }
+}
+
+/// `qcar run X.fmu` is a natural first try; say which command runs one FMU instead of failing
+/// to parse a zip archive as TOML.
+fn refuse_an_fmu(path: &Path) -> anyhow::Result<()> {
+    let is_fmu = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
+    if is_fmu {
+        anyhow::bail!(
+            "{} is an FMU, not an experiment file: `qcar simulate {}` runs one FMU alone; \
+             `qcar run` takes an experiment file (TOML) that couples FMUs (see experiments/)",
+            path.display(),
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 fn kept_results(output: &Path, last_time: Option<f64>) -> String {

@@ -201,9 +201,12 @@ fn target(args: &Args) -> String {
 /// Where the CSV goes: the output file, or standard output.
 fn output(args: &Args) -> anyhow::Result<(Box<dyn Write>, String)> {
     let out: Box<dyn Write> = match &args.output_file {
-        Some(path) => Box::new(
-            File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
-        ),
+        Some(path) => {
+            super::output_folder::ensure(path)?;
+            Box::new(
+                File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
+            )
+        }
         None => Box::new(io::stdout()),
     };
     Ok((out, target(args)))

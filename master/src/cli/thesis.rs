@@ -228,10 +228,17 @@ pub fn step_windows(height: f64) -> [StepWindow; 2] {
 /// The run's experiment, read from its compiled-in text as if from `experiments/` of this
 /// workspace (which only matters for relative paths; the FMU paths are replaced at load).
 pub fn experiment(def: &RunDef) -> anyhow::Result<Experiment> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../experiments")
-        .join(def.file);
+    let path = workspace().join("experiments").join(def.file);
     Ok(Experiment::parse(def.text, &path)?)
+}
+
+/// The workspace this binary was built in: the parent of the `master` crate, spelled without
+/// `..` so that reports show a plain path.
+fn workspace() -> PathBuf {
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    crate_dir
+        .parent()
+        .map_or_else(|| crate_dir.join(".."), Path::to_path_buf)
 }
 
 /// The FMUs: the flags, else `QuarterCar.fmu` and `SuspensionController.fmu` in
@@ -239,7 +246,7 @@ pub fn experiment(def: &RunDef) -> anyhow::Result<Experiment> {
 pub fn locate_fmus(plant: Option<&Path>, controller: Option<&Path>) -> anyhow::Result<Fmus> {
     let folder = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"))
+        .unwrap_or_else(|| workspace().join("target"))
         .join("fmu");
     let pick = |given: Option<&Path>, name: &str| -> anyhow::Result<PathBuf> {
         let path = given.map_or_else(|| folder.join(name), Path::to_path_buf);

@@ -2,7 +2,7 @@
 //! element order real tools produce.
 
 mod annotation;
-pub mod error;
+pub use crate::error::read as error;
 mod structure;
 mod type_definitions;
 mod variables;

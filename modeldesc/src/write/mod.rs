@@ -2,7 +2,7 @@
 //! list elements left out (the XSD forbids e.g. an empty `<Outputs/>`).
 
 mod annotation;
-pub mod error;
+pub use crate::error::write as error;
 mod variables;
 
 use crate::types::interface::{CoSimulation, ModelExchange, SourceFile};

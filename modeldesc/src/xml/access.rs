@@ -3,7 +3,7 @@
 
 use super::dom::Element;
 use crate::lexical::Lexical;
-use crate::read::error::{ReadError, ReadErrorKind};
+use crate::error::read::{ReadError, ReadErrorKind};
 
 /// The attributes of one element, taken one by one.
 pub(crate) struct Attrs<'e> {

@@ -8,7 +8,7 @@ use quick_xml::Reader;
 use quick_xml::events::attributes::AttrError;
 use quick_xml::events::{BytesStart, Event};
 
-use crate::read::error::{ReadError, ReadErrorKind, line_of};
+use crate::error::read::{ReadError, ReadErrorKind, line_of};
 
 /// The element whose content is vendor territory, kept raw instead of parsed.
 pub(crate) const OPAQUE: &str = "Tool";

@@ -6,7 +6,7 @@
 //! document.
 
 use crate::lexical::Lexical;
-use crate::write::error::WriteError;
+use crate::error::write::WriteError;
 
 /// A start tag being assembled.
 pub(crate) struct Tag {
