@@ -41,7 +41,6 @@ pub struct DefaultExperiment {
     pub tolerance: Option<f64>,
 }
 
-
 /// A Co-Simulation model. The export layer owns the FMI state machine, the value-reference
 /// checks (type, causality, variability against [`Model::VARIABLES`]), logging, FMU state and the
 /// C ABI, and serves fmi2Get/Set* through the bindings of [`Model::VARIABLES`]; the model only

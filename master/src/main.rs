@@ -35,7 +35,7 @@ enum Command {
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
-/// -15000`, `--r -1`), as fmpy does.
+/// -15000`, `--r -1`, `-1.5e-3`), as fmpy does.
 fn parse() -> Result<Cli, clap::Error> {
     let mut command = Cli::command().allow_negative_numbers(true);
     let names: Vec<String> = command
@@ -54,7 +54,8 @@ fn parse() -> Result<Cli, clap::Error> {
             })
         });
     }
-    Cli::from_arg_matches(&command.try_get_matches()?)
+    let args = cli::numbers::plain_negative_numbers(std::env::args_os());
+    Cli::from_arg_matches(&command.try_get_matches_from(args)?)
 }
 
 fn main() -> std::process::ExitCode {

@@ -17,8 +17,11 @@ fn reference(name: &str) -> PathBuf {
         .join(format!("{name}.fmu"))
 }
 
+/// The numeric columns of a result CSV by name, time apart.
+type Columns = (Vec<f64>, HashMap<String, Vec<f64>>);
+
 /// A result CSV by column name; Booleans (`1`/`True`) as 1.0, Strings left out.
-fn columns(path: &Path) -> Result<(Vec<f64>, HashMap<String, Vec<f64>>)> {
+fn columns(path: &Path) -> Result<Columns> {
     let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
     let mut lines = text.lines();
     let header = lines.next().context("no header")?;

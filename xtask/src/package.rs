@@ -132,7 +132,7 @@ pub fn build_fmus(options: &Options) -> Result<Vec<PathBuf>> {
         match platform {
             Platform::Darwin64 => darwin::build(&packages, &libraries, options.release)?,
             Platform::Linux64 | Platform::Win64 => {
-                toolchain::build(platform, &packages, &libraries, options.release)?
+                toolchain::build(platform, &packages, options.release)?
             }
         }
     }

@@ -10,8 +10,8 @@ use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::Command;
 
-use crate::workspace::workspace_root;
 use crate::platform::Platform;
+use crate::workspace::workspace_root;
 
 /// What to install when a cross tool is missing.
 pub const INSTALL_HINT: &str = "run `bash .ci/run` once, or install by hand: \
@@ -23,14 +23,9 @@ pub const INSTALL_HINT: &str = "run `bash .ci/run` once, or install by hand: \
 /// The mingw-w64 gcc that rustc's `x86_64-pc-windows-gnu` target links with.
 pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 
-/// Builds `packages` (cdylib crates, whose libraries are `libraries`) for `platform` with cargo
-/// alone; darwin64 is linked by `darwin::build`, which uses the tools of this module.
-pub fn build(
-    platform: Platform,
-    packages: &[&str],
-    libraries: &[&str],
-    release: bool,
-) -> Result<()> {
+/// Builds `packages` (cdylib crates) for `platform` with cargo alone; darwin64 is linked by
+/// `darwin::build`, which uses the tools of this module.
+pub fn build(platform: Platform, packages: &[&str], release: bool) -> Result<()> {
     let mut command = match platform {
         Platform::Darwin64 => bail!("darwin64 is built by darwin::build, not by cargo alone"),
         Platform::Linux64 => zigbuild_command()?,

@@ -12,7 +12,6 @@ use std::any::Any;
 use std::ffi::{CString, c_void};
 use std::sync::Arc;
 
-use fmi_abi::fmi2::*;
 use super::deferred::{DeferredInputs, unzip};
 use super::error::ImportError;
 use super::foreign_box::ForeignBox;
@@ -22,6 +21,7 @@ use super::process_slot::ProcessSlot;
 use crate::participant::{
     EnumerationItem, Participant, ParticipantError, Port, PortType, Snapshot, StepOutcome,
 };
+use fmi_abi::fmi2::*;
 
 /// How to instantiate.
 #[derive(Clone)]

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use libloading::Library;
 
-use fmi_abi::fmi2::*;
 use super::error::ImportError;
+use fmi_abi::fmi2::*;
 
 /// Which optional function groups to resolve, from the capability flags of `<CoSimulation>`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -14,8 +14,15 @@ pub fn ensure(file: &Path) -> anyhow::Result<()> {
     if folder.is_dir() {
         return Ok(());
     }
-    std::fs::create_dir_all(folder)
-        .with_context(|| format!("cannot create the folder {} for the results", folder.display()))?;
-    crate::eprintln_or_drop!("qcar: created the folder {} for the results", folder.display());
+    std::fs::create_dir_all(folder).with_context(|| {
+        format!(
+            "cannot create the folder {} for the results",
+            folder.display()
+        )
+    })?;
+    crate::eprintln_or_drop!(
+        "qcar: created the folder {} for the results",
+        folder.display()
+    );
     Ok(())
 }

@@ -2,8 +2,8 @@
 //! layer takes is ticked off, and whatever is left over is reported as unknown, by name.
 
 use super::dom::Element;
-use crate::lexical::Lexical;
 use crate::error::read::{ReadError, ReadErrorKind};
+use crate::lexical::Lexical;
 
 /// The attributes of one element, taken one by one.
 pub(crate) struct Attrs<'e> {

@@ -5,8 +5,8 @@
 //! recorded and returned at the end, so the writing code reads as a plain description of the
 //! document.
 
-use crate::lexical::Lexical;
 use crate::error::write::WriteError;
+use crate::lexical::Lexical;
 
 /// A start tag being assembled.
 pub(crate) struct Tag {
