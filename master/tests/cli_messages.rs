@@ -187,7 +187,7 @@ fn progress_in_a_log_is_plain_lines() {
     let dir = tempfile::tempdir().unwrap();
     let experiment = road_experiment(dir.path(), 2.0e6, 1000.0);
     let csv = dir.path().join("out.csv");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_qcar"))
+    let child = Command::new(env!("CARGO_BIN_EXE_qcar"))
         .args(["run", experiment.to_str().unwrap(), "--output-file"])
         .arg(&csv)
         .stderr(Stdio::piped())
