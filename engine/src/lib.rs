@@ -27,6 +27,7 @@ macro_rules! eprint_or_drop {
 
 pub mod algorithm;
 pub mod crosscheck;
+pub mod dcp;
 pub mod experiment;
 pub mod importer;
 pub mod input;

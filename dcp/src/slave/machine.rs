@@ -811,15 +811,22 @@ impl Slave {
             if now.saturating_duration_since(due) > clock.tick {
                 self.stats.late_ticks += 1;
             }
-            self.tick_once(clock, now, &mut out);
+            self.tick_once(clock, due, now, &mut out);
         }
         out
     }
 
     /// One SRT tick: inputs (or the fail-safe's values), one step, the outputs when due.
-    fn tick_once(&mut self, clock: Clock, now: Instant, out: &mut Vec<Action>) {
-        let silence = now.saturating_duration_since(self.last_input.unwrap_or(clock.origin));
-        let phase = self.failsafe.phase(silence, clock.tick);
+    /// The tick due at `due`, computed at `now`. The inputs are fresh when a packet came after
+    /// the tick before (the master sends one per point); only then does silence count.
+    fn tick_once(&mut self, clock: Clock, due: Instant, now: Instant, out: &mut Vec<Action>) {
+        let last = self.last_input.unwrap_or(clock.origin);
+        let silence = now.saturating_duration_since(last);
+        let fresh = last >= due.checked_sub(clock.tick).unwrap_or(clock.origin);
+        let phase = match fresh {
+            true => Phase::Hold,
+            false => self.failsafe.phase(silence, clock.tick),
+        };
         if phase == Phase::Stop {
             let _ = self.apply_inputs(Some(Phase::Safe));
             let message = format!(
@@ -840,7 +847,7 @@ impl Slave {
                 ms(silence)
             )));
         }
-        if phase == Phase::Hold && silence < clock.tick {
+        if fresh {
             self.stats.safe_after = None;
         }
         let expected = (self.ticks + 1) as u16;

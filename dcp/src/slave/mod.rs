@@ -27,4 +27,4 @@ pub trait Model {
 }
 
 /// Makes the model of each run.
-pub type ModelFactory = Box<dyn FnMut() -> Result<Box<dyn Model>, String> + Send>;
+pub type ModelFactory = Box<dyn FnMut() -> Result<Box<dyn Model>, String>>;

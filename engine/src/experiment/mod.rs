@@ -153,7 +153,7 @@ impl Experiment {
         for entry in &self.participants {
             let mut participant = entry
                 .spec
-                .build(&entry.name, env)
+                .build(&entry.name, &env.with_step(entry.step.unwrap_or(self.step)))
                 .map_err(|message| self.error(entry.line, ErrorKind::Load, message))?;
             self.apply_start_values(entry, participant.as_mut())?;
             system

@@ -29,15 +29,27 @@ pub trait ParticipantSpec: fmt::Debug + Send + Sync + Any {
     fn as_any(&self) -> &dyn Any;
 }
 
-/// What building may use besides the spec: where FMUs come from.
+/// What building may use besides the spec: where FMUs come from, and the participant's
+/// communication step (set by the experiment for each participant it builds).
 #[derive(Clone, Copy)]
 pub struct Environment<'a> {
     pub fmus: &'a dyn FmuLoader,
+    /// The communication step of the participant being built, in s (None outside an
+    /// experiment).
+    pub step: Option<f64>,
 }
 
 impl<'a> Environment<'a> {
     pub fn new(fmus: &'a dyn FmuLoader) -> Self {
-        Self { fmus }
+        Self { fmus, step: None }
+    }
+
+    /// The same environment for a participant stepping every `step` s.
+    pub fn with_step(self, step: f64) -> Self {
+        Self {
+            step: Some(step),
+            ..self
+        }
     }
 }
 

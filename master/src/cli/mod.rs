@@ -1,6 +1,7 @@
 //! The `qcar` command line: one file per subcommand, flags as fmpy's.
 
 pub mod clock;
+pub mod dcp_slave;
 pub mod design;
 pub mod exit;
 pub mod export_ssp;

@@ -301,7 +301,7 @@ fn input_source(
 
 /// Sets `--start-values NAME VALUE ...` before initialisation, each read as its variable's type
 /// asks (an enumeration also by item name).
-fn apply_start_values(
+pub(crate) fn apply_start_values(
     instance: &mut dyn Participant,
     fmu: &str,
     pairs: &[String],

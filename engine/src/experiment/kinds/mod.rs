@@ -2,6 +2,7 @@
 //! spec its table deserializes into and how it builds the participant. They are listed in
 //! [`super::Registry::standard`].
 
+pub mod dcp;
 pub mod fmu;
 pub mod road;
 pub mod table;
