@@ -223,7 +223,6 @@ fn check_fields(entry: &Entry, pdu: &Pdu) {
             assert_eq!(u64::from(*seq), number(entry, "pdu_seq_id"));
             assert_eq!(u64::from(*data_id), number(entry, "data_id"));
             assert_eq!(payload.len() as u64, number(entry, "payload_len"));
-            let printed = field(entry, "as_float64");
             let printed: Vec<f64> = entry.text[entry.text.find("as_float64=[").unwrap() + 12..]
                 .trim_end_matches(']')
                 .split(", ")
