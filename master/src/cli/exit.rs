@@ -14,7 +14,7 @@ pub const USAGE: u8 = 64;
 pub const INTERRUPTED: u8 = 130;
 
 /// The exit codes, for `--help`.
-pub const HELP: &str = "\\
+pub const HELP: &str = "\
 Exit codes:
   0    success
   1    error (the message names the FMU, call and time; results so far are kept)
