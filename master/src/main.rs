@@ -26,6 +26,8 @@ enum Command {
     Simulate(cli::simulate::Args),
     /// Run a co-simulation experiment file (TOML).
     Run(cli::run::Args),
+    /// Plot a result CSV of `run` or `simulate` over time (PNG or SVG).
+    Plot(cli::plot::Args),
     /// Reproduce the thesis's Chapter 4: every run, figure, metric and a report.
     Thesis(cli::thesis::Args),
     /// Design controller gains (LQR) as the controller FMU does.
@@ -67,6 +69,7 @@ fn main() -> std::process::ExitCode {
         Command::Validate(args) => cli::validate::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
         Command::Run(args) => cli::run::run(args),
+        Command::Plot(args) => cli::plot::run(args),
         Command::Thesis(args) => cli::thesis::run(args),
         Command::Design(args) => cli::design::run(args),
         Command::ExportSsp(args) => cli::export_ssp::run(args),

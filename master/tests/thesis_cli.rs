@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::Command;
 
 use master::cli::thesis::{FIGURES, RUNS};
-use master::plot::{SIZE, series_colour};
+use master::plot::{SIZE, Text, series_colour};
 
 fn qcar() -> Command {
     Command::new(env!("CARGO_BIN_EXE_qcar"))
@@ -29,9 +29,10 @@ fn hex(colour: [u8; 3]) -> String {
 
 /// Decodes a PNG and counts the pixels of each colour asked for.
 fn png_colour_counts(path: &Path, colours: &[[u8; 3]]) -> Vec<usize> {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let decoder = png::Decoder::new(file);
     let mut reader = decoder.read_info().unwrap();
-    let mut pixels = vec![0; reader.output_buffer_size()];
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut pixels).unwrap();
     assert_eq!((info.width, info.height), SIZE, "{}", path.display());
     assert_eq!(info.color_type, png::ColorType::Rgb, "{}", path.display());
@@ -40,6 +41,26 @@ fn png_colour_counts(path: &Path, colours: &[[u8; 3]]) -> Vec<usize> {
         .iter()
         .map(|c| rgb.chunks_exact(3).filter(|p| p == c).count())
         .collect()
+}
+
+/// The SVG's text content, tags removed (a subscript is a `<tspan>` inside its text).
+fn text_of(svg: &str) -> String {
+    let mut out = String::new();
+    let mut inside = false;
+    for c in svg.chars() {
+        match c {
+            '<' => inside = true,
+            '>' => inside = false,
+            _ if !inside => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Markup (`k_b`, `m/s^2`) as the SVG's text content reads.
+fn shown(markup: &str) -> String {
+    escaped(&Text::markup(markup).to_plain_string())
 }
 
 /// The stroke colours of the SVG's polylines and how often each occurs.
@@ -105,14 +126,15 @@ fn qcar_thesis_writes_every_run_figure_and_the_report() {
             "{}",
             svg_path.display()
         );
-        assert!(svg.contains("time (s)") && svg.contains(&escaped(figure.y_label)));
+        let text = text_of(&svg);
+        assert!(text.contains("time (s)") && text.contains(&shown(figure.y_label)));
         let strokes = svg_polyline_strokes(&svg);
         for (i, colour) in used.iter().enumerate() {
             // One data line and its legend sample.
             let lines = strokes.iter().filter(|s| **s == hex(*colour)).count();
             assert_eq!(lines, 2, "{}: series {i}", svg_path.display());
-            let legend = escaped(figure.series[i].2);
-            assert!(svg.contains(&legend), "{}: legend", svg_path.display());
+            let legend = shown(figure.series[i].2);
+            assert!(text.contains(&legend), "{}: legend", svg_path.display());
         }
         assert!(!strokes.contains(&hex(unused)), "{}", svg_path.display());
     }

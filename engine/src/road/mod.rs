@@ -205,6 +205,9 @@ pub const ZR: u32 = 0;
 /// Reference of the `zr_dot` output.
 pub const ZR_DOT: u32 = 1;
 
+/// The unit of each output, for tools that label results (`qcar plot`).
+pub const UNITS: [(&str, &str); 2] = [("zr", "m"), ("zr_dot", "m/s")];
+
 /// A road source participant.
 #[derive(Debug, Clone)]
 pub struct Road {

@@ -16,7 +16,7 @@ use anyhow::{Context, bail};
 
 use crate::metrics::run::WindowMetrics;
 use crate::metrics::{Columns, RunMetrics, StepWindow, Trace, TraceRecorder};
-use crate::plot::{Figure, Series};
+use crate::plot::{Figure, Panel, Series, Text};
 use crate::report::{self, Detection, ReportRun};
 use engine::algorithm::{self, Observer};
 use engine::experiment::{Assembled, Environment, Experiment};
@@ -387,7 +387,7 @@ pub struct FigureDef {
     pub y_label: &'static str,
     /// s.
     pub window: (f64, f64),
-    /// (run id, column, legend).
+    /// (run id, column, legend); the legend is markup (`k_b`: b as a subscript).
     pub series: &'static [(&'static str, &'static str, &'static str)],
 }
 
@@ -592,7 +592,7 @@ pub const FIGURES: &[FigureDef] = &[
         window: DOWN,
         series: &[
             (P_NL, "plant.zs_ddot", "passive nonlinear"),
-            (SKY, "plant.zs_ddot", "skyhook, kb = -15000 N s/m"),
+            (SKY, "plant.zs_ddot", "skyhook, k_b = -15000 N s/m"),
         ],
     },
     FigureDef {
@@ -604,7 +604,7 @@ pub const FIGURES: &[FigureDef] = &[
         window: (24.5, 32.0),
         series: &[
             (P_NL, "plant.zs", "passive nonlinear"),
-            (SKY, "plant.zs", "skyhook, kb = -15000 N s/m"),
+            (SKY, "plant.zs", "skyhook, k_b = -15000 N s/m"),
         ],
     },
     FigureDef {
@@ -628,40 +628,40 @@ pub const FIGURES: &[FigureDef] = &[
 ];
 
 const SKYHOOK_GAINS_ACCEL: &[(&str, &str, &str)] = &[
-    (SKY, "plant.zs_ddot", "kb = -15000 N s/m"),
+    (SKY, "plant.zs_ddot", "k_b = -15000 N s/m"),
     (
         "thesis_4_5_skyhook_nonlinear_kb7000",
         "plant.zs_ddot",
-        "kb = -7000 N s/m",
+        "k_b = -7000 N s/m",
     ),
     (
         "thesis_4_5_skyhook_nonlinear_kb4000",
         "plant.zs_ddot",
-        "kb = -4000 N s/m",
+        "k_b = -4000 N s/m",
     ),
     (
         "thesis_4_5_skyhook_nonlinear_kb1000",
         "plant.zs_ddot",
-        "kb = -1000 N s/m",
+        "k_b = -1000 N s/m",
     ),
 ];
 
 const SKYHOOK_GAINS_TIRE: &[(&str, &str, &str)] = &[
-    (SKY, "plant.tire_force", "kb = -15000 N s/m"),
+    (SKY, "plant.tire_force", "k_b = -15000 N s/m"),
     (
         "thesis_4_5_skyhook_nonlinear_kb7000",
         "plant.tire_force",
-        "kb = -7000 N s/m",
+        "k_b = -7000 N s/m",
     ),
     (
         "thesis_4_5_skyhook_nonlinear_kb4000",
         "plant.tire_force",
-        "kb = -4000 N s/m",
+        "k_b = -4000 N s/m",
     ),
     (
         "thesis_4_5_skyhook_nonlinear_kb1000",
         "plant.tire_force",
-        "kb = -1000 N s/m",
+        "k_b = -1000 N s/m",
     ),
 ];
 
@@ -685,16 +685,18 @@ pub fn figure(def: &FigureDef, runs: &[RunResult]) -> anyhow::Result<Figure> {
                 .map(|(t, v)| (*t, *v))
                 .collect();
             Ok(Series {
-                label: (*label).to_owned(),
+                label: Text::markup(label),
                 points,
             })
         })
         .collect::<anyhow::Result<_>>()?;
     Ok(Figure {
-        title: format!("Figure {} {}", def.number, def.caption),
-        x_label: "time (s)".to_owned(),
-        y_label: def.y_label.to_owned(),
-        series,
+        title: Text::markup(&format!("Figure {} {}", def.number, def.caption)),
+        x_label: Text::plain("time (s)"),
+        panels: vec![Panel {
+            y_label: Text::markup(def.y_label),
+            series,
+        }],
         x_range: Some(def.window),
     })
 }
