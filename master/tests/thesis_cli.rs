@@ -63,6 +63,28 @@ fn shown(markup: &str) -> String {
     escaped(&Text::markup(markup).to_plain_string())
 }
 
+/// The column `name` of a run CSV at the times inside `window`.
+fn windowed(csv: &Path, name: &str, window: (f64, f64)) -> Vec<f64> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|n| n.trim_matches('"'))
+        .collect();
+    let at = header.iter().position(|n| *n == name).unwrap();
+    lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .filter(|row| row[0] >= window.0 && row[0] <= window.1)
+        .map(|row| row[at])
+        .collect()
+}
+
 /// The stroke colours of the SVG's polylines and how often each occurs.
 fn svg_polyline_strokes(svg: &str) -> Vec<String> {
     svg.split("<polyline")
@@ -137,7 +159,47 @@ fn qcar_thesis_writes_every_run_figure_and_the_report() {
             assert!(text.contains(&legend), "{}: legend", svg_path.display());
         }
         assert!(!strokes.contains(&hex(unused)), "{}", svg_path.display());
+
+        // A signal equal to an earlier one over the window (within 0.1 % of the figure's
+        // range, read from the run CSVs here) is marked in the legend, and only then.
+        let signals: Vec<Vec<f64>> = figure
+            .series
+            .iter()
+            .map(|(run, column, _)| {
+                windowed(
+                    &out.path().join(format!("{run}.csv")),
+                    column,
+                    figure.window,
+                )
+            })
+            .collect();
+        let (lo, hi) = signals
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        for (j, later) in signals.iter().enumerate() {
+            let twin = (0..j).find(|&i| {
+                signals[i].len() == later.len()
+                    && signals[i]
+                        .iter()
+                        .zip(later)
+                        .all(|(a, b)| (a - b).abs() <= 1e-3 * (hi - lo))
+            });
+            let note = twin.map(|i| format!("(coincides with {})", shown(figure.series[i].2)));
+            let entry = format!("{} (coincides with", shown(figure.series[j].2));
+            match note {
+                Some(note) => assert!(text.contains(&note), "{}: {note}", svg_path.display()),
+                None => assert!(!text.contains(&entry), "{}: {entry}", svg_path.display()),
+            }
+        }
+        // k_b in captions and legends: b as a subscript.
+        if figure.caption.contains("k_b") {
+            assert!(svg.contains("k<tspan dy=\""), "{}", svg_path.display());
+        }
     }
+    // Spring lift never happens in the passive nonlinear run's window: figure 4-4 has a note.
+    let four_four = std::fs::read_to_string(out.path().join("figure_4_04.svg")).unwrap();
+    assert!(text_of(&four_four).contains("(coincides with into the detection (raw spring law))"));
 
     let summary = std::fs::read_to_string(out.path().join("summary.csv")).unwrap();
     let mut lines = summary.lines();

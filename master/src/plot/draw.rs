@@ -72,7 +72,7 @@ pub fn svg(figure: &Figure) -> Result<String, PlotError> {
         .x_range
         .or_else(|| x_extent(figure))
         .ok_or_else(no_data)?;
-    if !(x.1 > x.0) || figure.panels.is_empty() {
+    if x.1.partial_cmp(&x.0) != Some(std::cmp::Ordering::Greater) || figure.panels.is_empty() {
         return Err(no_data());
     }
     let y_ranges: Vec<(f64, f64)> = figure

@@ -32,7 +32,7 @@ pub enum Unit {
 
 /// What a participant of an experiment offers for units.
 enum Source {
-    Fmu(ModelDescription),
+    Fmu(Box<ModelDescription>),
     Road,
     Nothing,
 }
@@ -56,7 +56,7 @@ impl Units {
         for entry in &experiment.participants {
             let source = if let Some(spec) = entry.spec_as::<FmuSpec>() {
                 match description(&spec.path) {
-                    Ok(md) => Source::Fmu(md),
+                    Ok(md) => Source::Fmu(Box::new(md)),
                     Err(error) => {
                         warnings.push(format!("no units for `{}`: {error:#}", entry.name));
                         Source::Nothing
