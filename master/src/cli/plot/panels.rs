@@ -60,7 +60,7 @@ fn quantity(unit: &str) -> &'static str {
         "m/s3" | "m/s^3" | "m/s³" => "jerk",
         "N" | "kN" => "force",
         "N.m" | "Nm" | "N*m" | "N·m" => "torque",
-        "s" | "ms" => "time",
+        "s" | "ms" => "duration",
         "rad" | "deg" => "angle",
         "rad/s" | "deg/s" | "rpm" => "angular velocity",
         "rad/s2" | "rad/s^2" => "angular acceleration",
