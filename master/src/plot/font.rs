@@ -27,8 +27,8 @@ pub fn database() -> Arc<Database> {
 /// Advance widths of one face at 1 px, per character.
 struct Widths {
     table: HashMap<char, f32>,
-    /// For characters the table lacks (measured on first use would need a lock; an estimate
-    /// is enough for margins).
+    /// Em width assumed for characters outside the table (Greek, symbols): the layout only
+    /// needs widths for margins and legend boxes, so an estimate does.
     fallback: f32,
 }
 
