@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::Command;
 
 use master::cli::thesis::{FIGURES, RUNS};
-use master::plot::{SIZE, series_colour};
+use master::plot::{SIZE, Text, series_colour};
 
 fn qcar() -> Command {
     Command::new(env!("CARGO_BIN_EXE_qcar"))
@@ -29,9 +29,10 @@ fn hex(colour: [u8; 3]) -> String {
 
 /// Decodes a PNG and counts the pixels of each colour asked for.
 fn png_colour_counts(path: &Path, colours: &[[u8; 3]]) -> Vec<usize> {
-    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let decoder = png::Decoder::new(file);
     let mut reader = decoder.read_info().unwrap();
-    let mut pixels = vec![0; reader.output_buffer_size()];
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut pixels).unwrap();
     assert_eq!((info.width, info.height), SIZE, "{}", path.display());
     assert_eq!(info.color_type, png::ColorType::Rgb, "{}", path.display());
@@ -39,6 +40,48 @@ fn png_colour_counts(path: &Path, colours: &[[u8; 3]]) -> Vec<usize> {
     colours
         .iter()
         .map(|c| rgb.chunks_exact(3).filter(|p| p == c).count())
+        .collect()
+}
+
+/// The SVG's text content, tags removed (a subscript is a `<tspan>` inside its text).
+fn text_of(svg: &str) -> String {
+    let mut out = String::new();
+    let mut inside = false;
+    for c in svg.chars() {
+        match c {
+            '<' => inside = true,
+            '>' => inside = false,
+            _ if !inside => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Markup (`k_b`, `m/s^2`) as the SVG's text content reads.
+fn shown(markup: &str) -> String {
+    escaped(&Text::markup(markup).to_plain_string())
+}
+
+/// The column `name` of a run CSV at the times inside `window`.
+fn windowed(csv: &Path, name: &str, window: (f64, f64)) -> Vec<f64> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|n| n.trim_matches('"'))
+        .collect();
+    let at = header.iter().position(|n| *n == name).unwrap();
+    lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .filter(|row| row[0] >= window.0 && row[0] <= window.1)
+        .map(|row| row[at])
         .collect()
 }
 
@@ -105,17 +148,58 @@ fn qcar_thesis_writes_every_run_figure_and_the_report() {
             "{}",
             svg_path.display()
         );
-        assert!(svg.contains("time (s)") && svg.contains(&escaped(figure.y_label)));
+        let text = text_of(&svg);
+        assert!(text.contains("time (s)") && text.contains(&shown(figure.y_label)));
         let strokes = svg_polyline_strokes(&svg);
         for (i, colour) in used.iter().enumerate() {
             // One data line and its legend sample.
             let lines = strokes.iter().filter(|s| **s == hex(*colour)).count();
             assert_eq!(lines, 2, "{}: series {i}", svg_path.display());
-            let legend = escaped(figure.series[i].2);
-            assert!(svg.contains(&legend), "{}: legend", svg_path.display());
+            let legend = shown(figure.series[i].2);
+            assert!(text.contains(&legend), "{}: legend", svg_path.display());
         }
         assert!(!strokes.contains(&hex(unused)), "{}", svg_path.display());
+
+        // A signal equal to an earlier one over the window (within 0.1 % of the figure's
+        // range, read from the run CSVs here) is marked in the legend, and only then.
+        let signals: Vec<Vec<f64>> = figure
+            .series
+            .iter()
+            .map(|(run, column, _)| {
+                windowed(
+                    &out.path().join(format!("{run}.csv")),
+                    column,
+                    figure.window,
+                )
+            })
+            .collect();
+        let (lo, hi) = signals
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
+        for (j, later) in signals.iter().enumerate() {
+            let twin = (0..j).find(|&i| {
+                signals[i].len() == later.len()
+                    && signals[i]
+                        .iter()
+                        .zip(later)
+                        .all(|(a, b)| (a - b).abs() <= 1e-3 * (hi - lo))
+            });
+            let note = twin.map(|i| format!("(coincides with {})", shown(figure.series[i].2)));
+            let entry = format!("{} (coincides with", shown(figure.series[j].2));
+            match note {
+                Some(note) => assert!(text.contains(&note), "{}: {note}", svg_path.display()),
+                None => assert!(!text.contains(&entry), "{}: {entry}", svg_path.display()),
+            }
+        }
+        // k_b in captions and legends: b as a subscript.
+        if figure.caption.contains("k_b") {
+            assert!(svg.contains("k<tspan dy=\""), "{}", svg_path.display());
+        }
     }
+    // Spring lift never happens in the passive nonlinear run's window: figure 4-4 has a note.
+    let four_four = std::fs::read_to_string(out.path().join("figure_4_04.svg")).unwrap();
+    assert!(text_of(&four_four).contains("(coincides with into the detection (raw spring law))"));
 
     let summary = std::fs::read_to_string(out.path().join("summary.csv")).unwrap();
     let mut lines = summary.lines();

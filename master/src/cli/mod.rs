@@ -9,6 +9,7 @@ pub mod info;
 pub mod interrupt;
 pub mod numbers;
 pub mod output_folder;
+pub mod plot;
 pub mod run;
 pub mod simulate;
 pub mod thesis;
