@@ -1,9 +1,13 @@
 //! The plant's face as an FMU: its variables, each declared once with the field it is bound to,
 //! and the [`Model`] that runs them. The physics lives in [`crate::model`].
 
-use crate::model::{Input, Outputs, Params, Plant, RealOutput, StepError, Vehicle, Wrt};
+use crate::model::{
+    ActuatorModel, Input, Outputs, Params, Plant, RealOutput, Rig, StepError, Vehicle, Wrt,
+};
 use fmi_export::logging::Category;
-use fmi_export::variables::{Access, Boolean, Kind, Real, count, table};
+use fmi_export::variables::{
+    Access, Boolean, Enumeration, EnumerationItem, EnumerationType, Kind, Real, count, table,
+};
 use fmi_export::{
     Capabilities, DefaultExperiment, Log, Model, ModelError, ModelInfo, ModelResult, Variable,
     field,
@@ -250,7 +254,167 @@ const OUTPUTS: &[V] = &[
     ),
 ];
 
-const PARTS: &[&[V]] = &[PARAMETERS, INPUTS, OUTPUTS];
+/// The `actuator` and `road_actuator` enumeration, one item per cylinder model.
+pub const ACTUATOR_MODEL: EnumerationType = EnumerationType {
+    name: "ActuatorModel",
+    description: "How a cylinder of the rig is modelled",
+    items: &[
+        EnumerationItem {
+            name: ActuatorModel::Ideal.name(),
+            value: ActuatorModel::Ideal.fmi_value(),
+            description: "Ideal source: the force (the pan) is the command at every instant",
+        },
+        EnumerationItem {
+            name: ActuatorModel::Hydraulic.name(),
+            value: ActuatorModel::Hydraulic.fmi_value(),
+            description: "Hydraulic servo: first-order lag towards the command, clipped to \
+                          the cylinder's limit, with a rate limit",
+        },
+    ],
+};
+
+const RIG: Rig = Rig::DEFAULT;
+
+/// The virtual rig (`model::rig`): after the car's variables, so their value references stay.
+const RIG_VARIABLES: &[V] = &[
+    V::parameter(
+        "actuator",
+        "Suspension actuator: ideal (the force is F) or the rig's hydraulic cylinder (lag \
+         actuator_tau, force limit supply_pressure*piston_area, rate limit actuator_rate_max)",
+        Kind::Enumeration(
+            Enumeration {
+                declared_type: &ACTUATOR_MODEL,
+                start: Some(ActuatorModel::Ideal.fmi_value()),
+            },
+            Access::read_write(
+                |q| Ok(q.params.actuator.fmi_value()),
+                |q, v| set_model(&mut q.params.actuator, "actuator", v),
+            ),
+        ),
+    ),
+    V::parameter(
+        "road_actuator",
+        "Road: ideal (the tire stands on zr) or the rig's hydraulic wheel pan (lag road_tau, \
+         stroke road_stroke about the initial road height, velocity limit road_velocity_max)",
+        Kind::Enumeration(
+            Enumeration {
+                declared_type: &ACTUATOR_MODEL,
+                start: Some(ActuatorModel::Ideal.fmi_value()),
+            },
+            Access::read_write(
+                |q| Ok(q.params.road_actuator.fmi_value()),
+                |q, v| set_model(&mut q.params.road_actuator, "road_actuator", v),
+            ),
+        ),
+    ),
+    V::parameter(
+        "supply_pressure",
+        "Hydraulic supply pressure of both cylinders, > 0 (2000 psi, the thesis's pump unit)",
+        Kind::Real(
+            Real::unit("Pa").start(RIG.supply_pressure).min(0.0),
+            field!(params.rig.supply_pressure),
+        ),
+    ),
+    V::parameter(
+        "piston_area",
+        "Effective piston area of the actuator, > 0; force limit = supply_pressure*piston_area \
+         (3.35e-4 m2, the Alleyne-Hedrick rig's: 4.62 kN)",
+        Kind::Real(
+            Real::unit("m2").start(RIG.piston_area).min(0.0),
+            field!(params.rig.piston_area),
+        ),
+    ),
+    V::parameter(
+        "actuator_tau",
+        "Servo-valve time constant of the actuator, > 0 (1/30 s, a 4.8 Hz corner)",
+        Kind::Real(
+            Real::unit("s").start(RIG.actuator_tau).min(0.0),
+            field!(params.rig.actuator_tau),
+        ),
+    ),
+    V::parameter(
+        "actuator_rate_max",
+        "Force rate limit of the actuator (the valve's flow), > 0, inf = none (assumed 100 kN/s)",
+        Kind::Real(
+            Real::unit("N/s").start(RIG.actuator_rate_max).min(0.0),
+            field!(params.rig.actuator_rate_max),
+        ),
+    ),
+    V::parameter(
+        "road_tau",
+        "Servo time constant of the road cylinder, > 0 (assumed the actuator's 1/30 s)",
+        Kind::Real(
+            Real::unit("s").start(RIG.road_tau).min(0.0),
+            field!(params.rig.road_tau),
+        ),
+    ),
+    V::parameter(
+        "road_stroke",
+        "Half stroke of the road cylinder: the pan stays within this of the initial road \
+         height, > 0, inf = none (assumed 0.15 m)",
+        Kind::Real(
+            Real::unit("m").start(RIG.road_stroke).min(0.0),
+            field!(params.rig.road_stroke),
+        ),
+    ),
+    V::parameter(
+        "road_velocity_max",
+        "Velocity limit of the wheel pan (the valve's flow), > 0, inf = none (assumed 1 m/s)",
+        Kind::Real(
+            Real::unit("m/s").start(RIG.road_velocity_max).min(0.0),
+            field!(params.rig.road_velocity_max),
+        ),
+    ),
+    V::output(
+        RealOutput::ActuatorForce.name(),
+        "Force the actuator delivers, +on the body, -on the wheel (F when ideal)",
+        &[F],
+        Kind::Real(
+            Real::unit("N"),
+            Access::read(|q| q.output(RealOutput::ActuatorForce)),
+        ),
+    ),
+    V::output(
+        RealOutput::LoadPressure.name(),
+        "Load pressure of the actuator, actuator_force/piston_area",
+        &[F],
+        Kind::Real(
+            Real::unit("Pa"),
+            Access::read(|q| q.output(RealOutput::LoadPressure)),
+        ),
+    ),
+    V::output(
+        RealOutput::PanPosition.name(),
+        "Wheel pan (the surface under the tire) from mid-stroke = the initial road height \
+         (zr - zr0 when the road is ideal)",
+        ROAD,
+        Kind::Real(
+            Real::unit("m"),
+            Access::read(|q| q.output(RealOutput::PanPosition)),
+        ),
+    ),
+    V::output(
+        RealOutput::PanVelocity.name(),
+        "Velocity of the wheel pan (the road's held zr' when ideal)",
+        ROAD,
+        Kind::Real(
+            Real::unit("m/s"),
+            Access::read(|q| q.output(RealOutput::PanVelocity)),
+        ),
+    ),
+];
+
+/// Sets a cylinder's model from its enumeration value.
+fn set_model(slot: &mut ActuatorModel, name: &str, value: i32) -> ModelResult<()> {
+    *slot = ActuatorModel::from_fmi(value).ok_or_else(|| {
+        ModelError::invalid(format!(
+            "{name} = {value} is not an item of ActuatorModel (1 = ideal, 2 = hydraulic)"
+        ))
+    })?;
+    Ok(())
+}
+
+const PARTS: &[&[V]] = &[PARAMETERS, INPUTS, OUTPUTS, RIG_VARIABLES];
 
 /// Every variable of QuarterCar.fmu; start values equal [`Params::default`] (checked by a test).
 pub const VARIABLES: [V; count(PARTS)] = table(PARTS);
@@ -363,7 +527,9 @@ impl Model for QuarterCar {
                       with an actuator force F between the masses, z upward. Linear, or with tire lift-off \
                       and spring lift (tire_liftoff, spring_lift). Integrated exactly between events \
                       (matrix exponential per contact mode); lift-off, touchdown, unseat and re-seat are \
-                      located inside the communication step.",
+                      located inside the communication step. Optionally the thesis's hydraulic rig \
+                      (actuator, road_actuator = hydraulic): servo lags with force, rate, stroke and \
+                      velocity limits, integrated with the same exactness.",
         author: "qcar project",
         version: env!("CARGO_PKG_VERSION"),
         copyright: "",

@@ -47,6 +47,8 @@ pub mod mode;
 pub mod outputs;
 pub mod params;
 pub mod plant;
+pub mod rig;
+pub mod servo;
 pub mod stepping;
 pub mod vehicle;
 
@@ -56,5 +58,6 @@ pub use mode::Mode;
 pub use outputs::{Outputs, RealOutput, Wrt};
 pub use params::{ParamError, Params};
 pub use plant::{Plant, PlantState, StepReport};
+pub use rig::{ActuatorModel, Clip, Rig, Servo, ServoMode, Slew};
 pub use stepping::StepError;
 pub use vehicle::Vehicle;

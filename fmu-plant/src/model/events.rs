@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::mode::{Aug, AugMatrix, AugRow, Mode, static_spring_force, static_tire_force};
 use super::params::Params;
+use super::servo::{surface_row, surface_velocity_row};
 
 /// Width of the final time bracket of an event, s. Far below the 1e-10 s asked for: the cost is
 /// a few more bisections, and it keeps the result independent of the step size to ~1e-12.
@@ -24,22 +25,23 @@ impl Switch {
     /// All switching functions, in table order.
     pub const ALL: [Switch; 3] = [Switch::Gap, Switch::TireLaw, Switch::SpringLaw];
 
-    /// The function as a row on the augmented (deviation) vector; the absolute geometry is the
-    /// constant in the `ONE` column.
-    pub fn row(self, p: &Params) -> AugRow {
+    /// The function as a row on the augmented (deviation) vector in `mode`; the absolute
+    /// geometry is the constant in the `ONE` column. The tire's functions read the surface
+    /// under it: the road, or the rig's wheel pan and its velocity in that mode.
+    pub fn row(self, p: &Params, mode: &Mode) -> AugRow {
         let mut c = AugRow::zeros();
         match self {
             Switch::Gap => {
-                c[Aug::ZR] = 1.0;
+                c += surface_row(p);
                 c[Aug::ZU] = -1.0;
-                c[Aug::ONE] = static_tire_force(p) / p.vehicle.kt;
+                c[Aug::ONE] += static_tire_force(p) / p.vehicle.kt;
             }
             Switch::TireLaw => {
-                c[Aug::ZR] = p.vehicle.kt;
+                c += surface_row(p) * p.vehicle.kt;
+                c += surface_velocity_row(p, mode) * p.vehicle.bt;
                 c[Aug::ZU] = -p.vehicle.kt;
-                c[Aug::ZR1] = p.vehicle.bt;
                 c[Aug::VU] = -p.vehicle.bt;
-                c[Aug::ONE] = static_tire_force(p);
+                c[Aug::ONE] += static_tire_force(p);
             }
             Switch::SpringLaw => {
                 c[Aug::ZU] = p.vehicle.ks;
@@ -71,9 +73,13 @@ pub struct SwitchRows {
 }
 
 impl SwitchRows {
-    /// Rows of `sw` in the mode with system matrix `m`.
-    pub fn new(p: &Params, sw: Switch, m: &AugMatrix) -> Self {
-        let f = sw.row(p);
+    /// Rows of `sw` in `mode`, whose system matrix is `m`.
+    pub fn new(p: &Params, sw: Switch, mode: &Mode, m: &AugMatrix) -> Self {
+        Self::of(sw.row(p, mode), m)
+    }
+
+    /// The rows of the function `f` in the mode with system matrix `m`.
+    pub fn of(f: AugRow, m: &AugMatrix) -> Self {
         let d1 = f * m;
         let d2 = d1 * m;
         Self { f, d1, d2 }

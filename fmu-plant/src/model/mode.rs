@@ -1,4 +1,5 @@
-//! The four linear modes (tire contact x spring seated) and their augmented system matrices.
+//! The linear modes (tire contact x spring seated, x the pieces of the rig's servo laws) and
+//! their augmented system matrices.
 //!
 //! Between events the plant is linear, so one matrix describes each mode. The state is augmented
 //! with the inputs' Taylor coefficients and a constant 1 (for gravity and the static loads), so a
@@ -14,10 +15,12 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::params::Params;
+use super::rig::ServoMode;
+use super::servo::{Cylinder, force_row, rate_row, surface_row, surface_velocity_row};
 use super::vehicle::Vehicle;
 
 /// Size of the augmented vector.
-pub const N_AUG: usize = 11;
+pub const N_AUG: usize = 13;
 /// The augmented vector `y`.
 pub type AugVector = SVector<f64, N_AUG>;
 /// The augmented system matrix `M` with `y' = M y`.
@@ -53,6 +56,13 @@ impl Aug {
     pub const F2: usize = 9;
     /// The constant 1 that carries gravity and the static loads.
     pub const ONE: usize = 10;
+    /// Force delivered by the hydraulic actuator, N (0 and unused when it is ideal). After
+    /// `ONE`, so that with ideal cylinders every product sums the car's terms in the order it
+    /// did before the rig existed (and gives the same bits).
+    pub const FA: usize = 11;
+    /// Wheel pan position from mid-stroke (the road height at t0), m (0 and unused when the
+    /// road is ideal).
+    pub const ZP: usize = 12;
 }
 
 /// Which force laws are active: the contact and seating switches of the nonlinear plant.
@@ -62,38 +72,43 @@ pub struct Mode {
     pub contact: bool,
     /// The spring sits on its seat and pushes (Fs = raw spring law); otherwise Fs = 0.
     pub seated: bool,
+    /// The piece of the hydraulic actuator's law in use ([`ServoMode::FOLLOW`] when ideal).
+    pub actuator: ServoMode,
+    /// The piece of the wheel pan's law in use ([`ServoMode::FOLLOW`] when ideal).
+    pub pan: ServoMode,
 }
 
 impl Mode {
     /// The linear plant's only mode, also the mode of the static equilibrium.
-    pub const LINEAR: Mode = Mode {
-        contact: true,
-        seated: true,
-    };
+    pub const LINEAR: Mode = Mode::car(true, true);
 
-    /// All four modes, in [`Mode::index`] order.
+    /// The four modes of the car (contact x seated) with the cylinders following their
+    /// commands, in [`Mode::index`] order.
     pub const ALL: [Mode; 4] = [
-        Mode {
-            contact: true,
-            seated: true,
-        },
-        Mode {
-            contact: true,
-            seated: false,
-        },
-        Mode {
-            contact: false,
-            seated: true,
-        },
-        Mode {
-            contact: false,
-            seated: false,
-        },
+        Mode::car(true, true),
+        Mode::car(true, false),
+        Mode::car(false, true),
+        Mode::car(false, false),
     ];
 
-    /// Position in [`Mode::ALL`], for per-mode tables.
+    /// Number of distinct modes, for per-mode tables.
+    pub const COUNT: usize = 4 * ServoMode::COUNT * ServoMode::COUNT;
+
+    /// A mode of the car with the cylinders following their commands.
+    pub const fn car(contact: bool, seated: bool) -> Mode {
+        Mode {
+            contact,
+            seated,
+            actuator: ServoMode::FOLLOW,
+            pan: ServoMode::FOLLOW,
+        }
+    }
+
+    /// Position in `0..COUNT`, for per-mode tables; the modes of [`Mode::ALL`] come first.
     pub fn index(self) -> usize {
-        usize::from(!self.contact) * 2 + usize::from(!self.seated)
+        let car = usize::from(!self.contact) * 2 + usize::from(!self.seated);
+        let servos = self.actuator.index() + ServoMode::COUNT * self.pan.index();
+        car + 4 * servos
     }
 }
 
@@ -125,6 +140,12 @@ pub fn system_matrix(p: &Params, mode: Mode) -> AugMatrix {
     let ck = if mode.contact { kt } else { 0.0 };
     let cb = if mode.contact { bt } else { 0.0 };
     let mut m = AugMatrix::zeros();
+    // The actuator's force on the body (F, or the cylinder's), the surface under the tire (the
+    // road, or the pan) and its velocity. With ideal cylinders these are the unit rows of F, zr
+    // and zr', and every entry below is the one the plant had before the rig existed.
+    let force = force_row(p);
+    let surface = surface_row(p);
+    let surface_velocity = surface_velocity_row(p, &mode);
     m[(Aug::ZS, Aug::VS)] = 1.0;
     m[(Aug::ZU, Aug::VU)] = 1.0;
     // ms*zs'' = Fs + Fd + F - ms*g
@@ -132,23 +153,39 @@ pub fn system_matrix(p: &Params, mode: Mode) -> AugMatrix {
     m[(Aug::VS, Aug::ZU)] = sk / ms;
     m[(Aug::VS, Aug::VS)] = -bs / ms;
     m[(Aug::VS, Aug::VU)] = bs / ms;
-    m[(Aug::VS, Aug::F)] = 1.0 / ms;
     m[(Aug::VS, Aug::ONE)] = body_static_acceleration(p, mode);
+    add_row(&mut m, Aug::VS, &force, 1.0 / ms);
     // mu*zu'' = -Fs - Fd - F + Ft - mu*g
     m[(Aug::VU, Aug::ZS)] = sk / mu;
     m[(Aug::VU, Aug::ZU)] = -(sk + ck) / mu;
     m[(Aug::VU, Aug::VS)] = bs / mu;
     m[(Aug::VU, Aug::VU)] = -(bs + cb) / mu;
-    m[(Aug::VU, Aug::ZR)] = ck / mu;
-    m[(Aug::VU, Aug::ZR1)] = cb / mu;
-    m[(Aug::VU, Aug::F)] = -1.0 / mu;
     m[(Aug::VU, Aug::ONE)] = wheel_static_acceleration(p, mode);
+    add_row(&mut m, Aug::VU, &surface, ck / mu);
+    add_row(&mut m, Aug::VU, &surface_velocity, cb / mu);
+    add_row(&mut m, Aug::VU, &force, -1.0 / mu);
     // Inputs: polynomials in local time.
     m[(Aug::ZR, Aug::ZR1)] = 1.0;
     m[(Aug::ZR1, Aug::ZR2)] = 1.0;
     m[(Aug::F, Aug::F1)] = 1.0;
     m[(Aug::F1, Aug::F2)] = 1.0;
+    // The cylinders: their servo laws in this mode (zero rows when ideal).
+    for cyl in Cylinder::ALL {
+        if let Some(s) = cyl.servo(p) {
+            m.set_row(cyl.state(), &rate_row(&s, cyl, cyl.mode_of(&mode)));
+        }
+    }
     m
+}
+
+/// `m[row, :] += c * r`, over the non-zero entries of `r` only (so an ideal cylinder's unit row
+/// writes exactly `c` where the plant wrote it before, and nothing elsewhere).
+fn add_row(m: &mut AugMatrix, row: usize, r: &AugRow, c: f64) {
+    for (j, &v) in r.iter().enumerate() {
+        if v != 0.0 {
+            m[(row, j)] += c * v;
+        }
+    }
 }
 
 /// Body acceleration at the equilibrium position in `mode`: the static spring load (if the
@@ -176,7 +213,8 @@ fn wheel_static_acceleration(p: &Params, mode: Mode) -> f64 {
 /// For `M q'' + C q' + K q = 0` with symmetric non-negative `C`, `K`, every eigenvalue solves
 /// `l^2 + c l + k = 0` with `c`, `k` Rayleigh quotients of the mass-normalised `C`, `K`, hence
 /// `|l| <= max(c) + sqrt(max(k))`. Closed form, cannot fail, and tight for this plant (79 vs
-/// the true 59 rad/s with the defaults); it sizes the event-search sub-intervals.
+/// the true 59 rad/s with the defaults); it sizes the event-search sub-intervals. The servos
+/// add their own rates `1/tau` ([`servo_rate_bound`]).
 pub fn spectral_bound(p: &Params, mode: Mode) -> f64 {
     let Vehicle {
         ms,
@@ -198,4 +236,14 @@ pub fn spectral_bound(p: &Params, mode: Mode) -> f64 {
 /// Largest eigenvalue of the symmetric matrix `[[a, b], [b, d]]`.
 fn sym2_max_eig(a: f64, b: f64, d: f64) -> f64 {
     0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
+}
+
+/// The fastest rate of the hydraulic servos, 1/s (0 when both cylinders are ideal): their
+/// lags' eigenvalues are `-1/tau`, and the tire damper couples the pan's into the wheel.
+pub fn servo_rate_bound(p: &Params) -> f64 {
+    Cylinder::ALL
+        .iter()
+        .filter_map(|cyl| cyl.servo(p))
+        .map(|s| 1.0 / s.tau)
+        .fold(0.0, f64::max)
 }

@@ -11,9 +11,10 @@ use super::events::{Switch, SwitchRows};
 use super::inputs::Input;
 use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode, N_AUG};
 use super::params::Params;
+use super::servo::{force_row, surface_row, surface_velocity_row, unit};
 
 /// Number of real outputs.
-pub const N_OUTPUTS: usize = 14;
+pub const N_OUTPUTS: usize = 18;
 
 /// All real outputs of a mode as one matrix on the augmented vector, rows in
 /// [`RealOutput::ALL`] order.
@@ -52,6 +53,17 @@ pub struct Outputs {
     pub damper_force: f64,
     /// Time spent without tire contact since t0, s.
     pub airborne_time: f64,
+    /// Force the actuator delivers between the masses, N: `F` when ideal, the hydraulic
+    /// cylinder's force when not.
+    pub actuator_force: f64,
+    /// The actuator's load pressure `actuator_force / piston_area`, Pa.
+    pub load_pressure: f64,
+    /// Height of the surface under the tire from its initial value (the wheel pan's
+    /// displacement from mid-stroke), m: `zr - zr0` when the road is ideal.
+    pub pan_position: f64,
+    /// Velocity of that surface, m/s (the road's `zr'` over the step when ideal: 0 for a held
+    /// road; a jump is an impulse, not a velocity).
+    pub pan_velocity: f64,
     /// The tire touches the road.
     pub in_contact: bool,
     /// The spring sits on its seat.
@@ -89,6 +101,14 @@ pub enum RealOutput {
     DamperForce,
     /// [`Outputs::airborne_time`] (depends on no input or state: its partials are 0).
     AirborneTime,
+    /// [`Outputs::actuator_force`].
+    ActuatorForce,
+    /// [`Outputs::load_pressure`].
+    LoadPressure,
+    /// [`Outputs::pan_position`].
+    PanPosition,
+    /// [`Outputs::pan_velocity`].
+    PanVelocity,
 }
 
 impl RealOutput {
@@ -108,6 +128,10 @@ impl RealOutput {
         RealOutput::SpringForceRaw,
         RealOutput::DamperForce,
         RealOutput::AirborneTime,
+        RealOutput::ActuatorForce,
+        RealOutput::LoadPressure,
+        RealOutput::PanPosition,
+        RealOutput::PanVelocity,
     ];
 }
 
@@ -129,6 +153,10 @@ impl RealOutput {
             RealOutput::SpringForceRaw => "spring_force_raw",
             RealOutput::DamperForce => "damper_force",
             RealOutput::AirborneTime => "airborne_time",
+            RealOutput::ActuatorForce => "actuator_force",
+            RealOutput::LoadPressure => "load_pressure",
+            RealOutput::PanPosition => "pan_position",
+            RealOutput::PanVelocity => "pan_velocity",
         }
     }
 
@@ -156,6 +184,10 @@ impl Outputs {
             RealOutput::SpringForceRaw => self.spring_force_raw,
             RealOutput::DamperForce => self.damper_force,
             RealOutput::AirborneTime => self.airborne_time,
+            RealOutput::ActuatorForce => self.actuator_force,
+            RealOutput::LoadPressure => self.load_pressure,
+            RealOutput::PanPosition => self.pan_position,
+            RealOutput::PanVelocity => self.pan_velocity,
         }
     }
 }
@@ -208,11 +240,6 @@ fn output_row(
     mode: Mode,
     output: RealOutput,
 ) -> AugRow {
-    let unit = |i: usize| {
-        let mut r = AugRow::zeros();
-        r[i] = 1.0;
-        r
-    };
     let tire_law = switches[Switch::TireLaw as usize].f;
     let spring_law = switches[Switch::SpringLaw as usize].f;
     match output {
@@ -223,7 +250,7 @@ fn output_row(
         RealOutput::ZsDdot => m.fixed_rows::<1>(Aug::VS).into_owned(),
         RealOutput::ZuDdot => m.fixed_rows::<1>(Aug::VU).into_owned(),
         RealOutput::SuspDeflection => unit(Aug::ZS) - unit(Aug::ZU),
-        RealOutput::TireDeflection => unit(Aug::ZU) - unit(Aug::ZR),
+        RealOutput::TireDeflection => unit(Aug::ZU) - surface_row(p),
         RealOutput::TireForce if mode.contact => tire_law,
         RealOutput::TireForceRaw => tire_law,
         RealOutput::SpringForce if mode.seated => spring_law,
@@ -232,6 +259,10 @@ fn output_row(
         RealOutput::TireForce | RealOutput::SpringForce | RealOutput::AirborneTime => {
             AugRow::zeros()
         }
+        RealOutput::ActuatorForce => force_row(p),
+        RealOutput::LoadPressure => force_row(p) / p.rig.piston_area,
+        RealOutput::PanPosition => surface_row(p),
+        RealOutput::PanVelocity => surface_velocity_row(p, &mode),
     }
 }
 
@@ -254,8 +285,8 @@ pub fn output_matrix(
 /// are), which halves its cost.
 pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
     let mut v = c.column(Aug::ONE) * y[Aug::ONE];
-    for (j, &yj) in y.iter().enumerate().take(Aug::ONE) {
-        if yj != 0.0 {
+    for (j, &yj) in y.iter().enumerate() {
+        if j != Aug::ONE && yj != 0.0 {
             v += c.column(j) * yj;
         }
     }
@@ -275,6 +306,10 @@ pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64)
         spring_force_raw: get(RealOutput::SpringForceRaw),
         damper_force: get(RealOutput::DamperForce),
         airborne_time,
+        actuator_force: get(RealOutput::ActuatorForce),
+        load_pressure: get(RealOutput::LoadPressure),
+        pan_position: get(RealOutput::PanPosition),
+        pan_velocity: get(RealOutput::PanVelocity),
         in_contact: mode.contact,
         spring_seated: mode.seated,
     }

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use super::rig::{ActuatorModel, Rig, Servo};
 use super::vehicle::Vehicle;
 
 /// Parameters of the plant (SI units): the car, gravity, and which contacts can open; defaults
@@ -19,6 +20,12 @@ pub struct Params {
     pub tire_liftoff: bool,
     /// The spring can only push: it leaves its seat when extended past its free length.
     pub spring_lift: bool,
+    /// The suspension actuator: ideal (the force is `F`) or the rig's hydraulic cylinder.
+    pub actuator: ActuatorModel,
+    /// The road: ideal (the tire stands on `zr`) or the rig's hydraulic wheel pan.
+    pub road_actuator: ActuatorModel,
+    /// The rig's figures, used by the hydraulic models.
+    pub rig: Rig,
 }
 
 impl Default for Params {
@@ -28,6 +35,9 @@ impl Default for Params {
             g: 9.81,
             tire_liftoff: true,
             spring_lift: true,
+            actuator: ActuatorModel::Ideal,
+            road_actuator: ActuatorModel::Ideal,
+            rig: Rig::DEFAULT,
         }
     }
 }
@@ -51,6 +61,14 @@ pub enum ParamError {
         /// The rejected value.
         value: f64,
     },
+    /// A limit must be > 0; infinity stands for no limit.
+    #[error("parameter `{name}` = {value} must be > 0 (inf for no limit)")]
+    NotPositiveLimit {
+        /// Parameter name as in [`Params`].
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
     /// A restored state holds a NaN or infinite value.
     #[error("state value `{name}` = {value} must be finite")]
     StateNotFinite {
@@ -58,6 +76,15 @@ pub enum ParamError {
         name: &'static str,
         /// The rejected value.
         value: f64,
+    },
+    /// A restored state puts an ideal cylinder in a servo's piece or has a state, or a
+    /// hydraulic one beyond its limit.
+    #[error(
+        "state of `{name}` does not fit its model (ideal cylinders have none, hydraulic ones stay within their limit)"
+    )]
+    ServoStateInvalid {
+        /// The parameter that selects the cylinder's model.
+        name: &'static str,
     },
     /// The start time must be a finite number.
     #[error("start time t0 = {value} must be finite")]
@@ -96,7 +123,26 @@ impl Params {
                 return Err(ParamError::Negative { name, value });
             }
         }
-        Ok(())
+        self.rig.validate()
+    }
+
+    /// The suspension actuator's servo, `None` when it is ideal: force limit supply pressure
+    /// times piston area, N; rate limit N/s.
+    pub fn actuator_servo(&self) -> Option<Servo> {
+        (self.actuator == ActuatorModel::Hydraulic).then(|| Servo {
+            tau: self.rig.actuator_tau,
+            limit: self.rig.force_limit(),
+            rate: self.rig.actuator_rate_max,
+        })
+    }
+
+    /// The wheel pan's servo, `None` when the road is ideal: stroke m, velocity limit m/s.
+    pub fn pan_servo(&self) -> Option<Servo> {
+        (self.road_actuator == ActuatorModel::Hydraulic).then(|| Servo {
+            tau: self.rig.road_tau,
+            limit: self.rig.road_stroke,
+            rate: self.rig.road_velocity_max,
+        })
     }
 
     /// Static equilibrium `(zs0, zu0)` on a road at height `zr0`: the tire carries both masses,

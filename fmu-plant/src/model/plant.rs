@@ -9,6 +9,7 @@ use super::inputs::{Input, InputError, InputPoly, MAX_INPUT_DERIVATIVE_ORDER, ch
 use super::mode::{Aug, AugVector, Mode, static_tire_force};
 use super::outputs::{Outputs, RealOutput, Wrt, evaluate, partial};
 use super::params::{ParamError, Params};
+use super::rig::ServoMode;
 use super::stepping::{MAX_SUBINTERVALS, Run, StepError, event_at};
 
 /// Everything that defines the plant's future: the serialised form of [`Plant`] (FMU state).
@@ -22,6 +23,11 @@ pub struct PlantState {
     pub time: Clock,
     /// `[zs, zu, zs', zu']`, positions relative to the equilibrium at t0.
     pub x: [f64; 4],
+    /// Force the hydraulic actuator delivers, N (0 when it is ideal).
+    pub actuator_force: f64,
+    /// Wheel pan position from mid-stroke (the road height at t0), m (0 when the road is
+    /// ideal).
+    pub pan: f64,
     /// Road relative to `zr0` over the coming step.
     pub road: InputPoly,
     /// Actuator force over the coming step.
@@ -46,6 +52,8 @@ impl PlantState {
             ("zu", zu),
             ("zs_dot", vs),
             ("zu_dot", vu),
+            ("actuator_force", self.actuator_force),
+            ("pan_position", self.pan),
             ("zr", r.value),
             ("zr_dot", r.d1),
             ("zr_ddot", r.d2),
@@ -58,6 +66,33 @@ impl PlantState {
             Some((name, value)) => Err(ParamError::StateNotFinite { name, value }),
             None => Ok(()),
         }
+    }
+}
+
+impl PlantState {
+    /// Rejects a (restored) state whose mode has an ideal cylinder in a servo's piece, or a
+    /// hydraulic cylinder's state beyond its limit.
+    fn check_servo_modes(&self) -> Result<(), ParamError> {
+        let p = &self.params;
+        let pieces = [
+            (
+                "actuator",
+                p.actuator_servo(),
+                self.mode.actuator,
+                self.actuator_force,
+            ),
+            ("road_actuator", p.pan_servo(), self.mode.pan, self.pan),
+        ];
+        for (name, servo, mode, x) in pieces {
+            let bad = match servo {
+                None => mode != ServoMode::FOLLOW || x != 0.0,
+                Some(s) => x.abs() > s.limit,
+            };
+            if bad {
+                return Err(ParamError::ServoStateInvalid { name });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -102,6 +137,7 @@ impl TryFrom<PlantState> for Plant {
             return Err(ParamError::StartTimeNotFinite { value: t0 });
         }
         state.check_finite()?;
+        state.check_servo_modes()?;
         let derived = Derived::new(&state.params);
         Ok(Self { state, derived })
     }
@@ -126,6 +162,8 @@ impl Plant {
             zr0,
             time: Clock::at(t0),
             x: [0.0; 4],
+            actuator_force: 0.0,
+            pan: 0.0,
             road: InputPoly::default(),
             force: InputPoly::default(),
             mode: Mode::LINEAR,
@@ -168,9 +206,26 @@ impl Plant {
         self.state.zr0 + self.state.road.value
     }
 
-    /// Current actuator force, N.
+    /// Current actuator force command `F`, N.
     pub fn force(&self) -> f64 {
         self.state.force.value
+    }
+
+    /// Force the actuator delivers now, N: `F` when ideal, the cylinder's force when not.
+    pub fn actuator_force(&self) -> f64 {
+        match self.state.params.actuator_servo() {
+            None => self.state.force.value,
+            Some(_) => self.state.actuator_force,
+        }
+    }
+
+    /// Height of the surface under the tire (absolute, like `zr`), m: the road when ideal, the
+    /// wheel pan when not.
+    pub fn pan_height(&self) -> f64 {
+        match self.state.params.pan_servo() {
+            None => self.road(),
+            Some(_) => self.state.zr0 + self.state.pan,
+        }
     }
 
     /// Mode switches since t0.
@@ -199,7 +254,10 @@ impl Plant {
             return Ok(());
         }
         let r_old = self.state.road.value;
-        let push = if p.tire_liftoff {
+        let push = if p.pan_servo().is_some() {
+            // The tire stands on the pan, which follows the road through its servo: no jump.
+            0.0
+        } else if p.tire_liftoff {
             let wheel = self.state.x[Aug::ZU] - static_tire_force(p) / p.vehicle.kt;
             (r_new - r_old.max(wheel)).max(0.0)
         } else {
@@ -321,6 +379,8 @@ impl Plant {
         let s = &self.state;
         let mut y = AugVector::zeros();
         y.fixed_rows_mut::<4>(0).copy_from_slice(&s.x);
+        y[Aug::FA] = s.actuator_force;
+        y[Aug::ZP] = s.pan;
         y[Aug::ZR] = s.road.value;
         y[Aug::ZR1] = s.road.d1;
         y[Aug::ZR2] = s.road.d2;
@@ -335,6 +395,13 @@ impl Plant {
     fn commit(&mut self, run: &Run, h: f64) {
         let s = &mut self.state;
         s.x.copy_from_slice(run.y.fixed_rows::<4>(0).as_slice());
+        // An ideal cylinder has no state: its entry stays exactly 0.
+        if s.params.actuator_servo().is_some() {
+            s.actuator_force = run.y[Aug::FA];
+        }
+        if s.params.pan_servo().is_some() {
+            s.pan = run.y[Aug::ZP];
+        }
         s.road = InputPoly::constant(run.y[Aug::ZR]);
         s.force = InputPoly::constant(run.y[Aug::F]);
         s.mode = run.mode;

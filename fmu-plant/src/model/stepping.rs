@@ -6,6 +6,7 @@ use thiserror::Error;
 use super::events::{Event, SwitchRows, kinds_between, locate_crossing};
 use super::exact::{Derived, advance};
 use super::mode::{Aug, AugVector, Mode};
+use super::servo::{Cylinder, servo_mode_at};
 
 /// More mode switches than this in one step means a chattering (Zeno) contact: refused rather
 /// than looping forever.
@@ -57,21 +58,28 @@ pub struct Run {
 impl Derived {
     /// The mode consistent with `y` just after the current instant (ties resolved by the
     /// derivatives in `current`, which are those of every adjacent mode on the boundary since the
-    /// clipped force is zero there).
+    /// clipped force is zero there, and the servos' rates are continuous across their pieces).
     pub fn mode_at(&self, y: &AugVector, current: Mode) -> Mode {
-        if !self.watched.contains(&true) {
-            return Mode::LINEAR;
-        }
         let table = self.table(current);
-        let f = table.switch_f * y;
-        let side = |k: usize| {
-            let rows = &table.switches[k];
-            sign_of(f[k], (rows.d1 * y)[0], || (rows.d2 * y)[0])
-        };
-        let [gap_watched, _, spring_watched] = self.watched;
-        let contact = !gap_watched || (side(0) > 0 && side(1) > 0);
-        let seated = !spring_watched || side(2) >= 0;
-        Mode { contact, seated }
+        let mut mode = Mode::LINEAR;
+        if self.watched.contains(&true) {
+            let f = table.switch_f * y;
+            let side = |k: usize| {
+                let rows = &table.switches[k];
+                sign_of(f[k], (rows.d1 * y)[0], || (rows.d2 * y)[0])
+            };
+            let [gap_watched, _, spring_watched] = self.watched;
+            mode.contact = !gap_watched || (side(0) > 0 && side(1) > 0);
+            mode.seated = !spring_watched || side(2) >= 0;
+        }
+        let p = self.params();
+        if let Some(s) = p.actuator_servo() {
+            mode.actuator = servo_mode_at(&s, Cylinder::Actuator, y, &table.m);
+        }
+        if let Some(s) = p.pan_servo() {
+            mode.pan = servo_mode_at(&s, Cylinder::Pan, y, &table.m);
+        }
+        mode
     }
 
     /// Advances `run` over one sub-interval of length `dt` starting at time `t_start`.
@@ -138,50 +146,83 @@ impl Derived {
     }
 
     /// The earliest local time in `(0, len]` just past a sign change of a watched switching
-    /// function, given the exact solution `y0 -> y1` in `mode`.
+    /// function (the car's, then the servos'), given the exact solution `y0 -> y1` in `mode`.
     fn first_crossing(&self, mode: Mode, y0: &AugVector, y1: &AugVector, len: f64) -> Option<f64> {
-        if !self.watched.contains(&true) {
-            return None;
-        }
-        let table = self.table(mode);
-        let (f0, f1) = (table.switch_f * y0, table.switch_f * y1);
-        let (d0, d1) = (table.switch_d1 * y0, table.switch_d1 * y1);
         let mut earliest: Option<f64> = None;
-        for (k, rows) in table.switches.iter().enumerate() {
-            if !self.watched[k] {
-                continue;
-            }
-            let side = sign_of(f0[k], d0[k], || (rows.d2 * y0)[0]);
-            if side == 0 {
-                continue;
-            }
-            let s = f64::from(side);
-            let crossed_by = if s * f1[k] <= 0.0 {
-                Some(len)
-            } else if grazing_candidate(s, f0[k], d0[k], d1[k], len) {
-                self.grazing_crossing(mode, rows, y0, len, side)
-            } else {
-                None
-            };
-            let Some(mut hi) = crossed_by else { continue };
-            if let Some(e) = earliest {
-                // Only a crossing before the earliest one found so far matters.
-                if hi > e {
-                    if s * self.value_at(mode, &rows.f, &rows.d1, y0, e).0 > 0.0 {
-                        continue;
-                    }
-                    hi = e;
+        let table = self.table(mode);
+        if self.watched.contains(&true) {
+            let (f0, f1) = (table.switch_f * y0, table.switch_f * y1);
+            let (d0, d1) = (table.switch_d1 * y0, table.switch_d1 * y1);
+            for (k, rows) in table.switches.iter().enumerate() {
+                if self.watched[k] {
+                    let ends = Ends {
+                        f0: f0[k],
+                        f1: f1[k],
+                        d0: d0[k],
+                        d1: d1[k],
+                    };
+                    self.crossing(mode, rows, y0, len, ends, &mut earliest);
                 }
             }
-            let tau = locate_crossing(
-                |t| self.value_at(mode, &rows.f, &rows.d1, y0, t),
-                0.0,
-                hi,
-                side,
-            );
-            earliest = Some(earliest.map_or(tau, |e| e.min(tau)));
+        }
+        if let Some(servo) = &table.servo {
+            let (f0, f1) = (servo.switch_f * y0, servo.switch_f * y1);
+            let (d0, d1) = (servo.switch_d1 * y0, servo.switch_d1 * y1);
+            for (k, rows) in servo.switches.iter().enumerate() {
+                if self.servo_watched[k] {
+                    let ends = Ends {
+                        f0: f0[k],
+                        f1: f1[k],
+                        d0: d0[k],
+                        d1: d1[k],
+                    };
+                    self.crossing(mode, rows, y0, len, ends, &mut earliest);
+                }
+            }
         }
         earliest
+    }
+
+    /// Lowers `earliest` to the crossing of one switching function (rows `rows`, values and
+    /// slopes at the ends `ends` of the interval) if it has one before it.
+    fn crossing(
+        &self,
+        mode: Mode,
+        rows: &SwitchRows,
+        y0: &AugVector,
+        len: f64,
+        ends: Ends,
+        earliest: &mut Option<f64>,
+    ) {
+        let side = sign_of(ends.f0, ends.d0, || (rows.d2 * y0)[0]);
+        if side == 0 {
+            return;
+        }
+        let s = f64::from(side);
+        let crossed_by = if s * ends.f1 <= 0.0 {
+            Some(len)
+        } else if grazing_candidate(s, ends.f0, ends.d0, ends.d1, len) {
+            self.grazing_crossing(mode, rows, y0, len, side)
+        } else {
+            None
+        };
+        let Some(mut hi) = crossed_by else { return };
+        if let Some(e) = *earliest {
+            // Only a crossing before the earliest one found so far matters.
+            if hi > e {
+                if s * self.value_at(mode, &rows.f, &rows.d1, y0, e).0 > 0.0 {
+                    return;
+                }
+                hi = e;
+            }
+        }
+        let tau = locate_crossing(
+            |t| self.value_at(mode, &rows.f, &rows.d1, y0, t),
+            0.0,
+            hi,
+            side,
+        );
+        *earliest = Some(earliest.map_or(tau, |e| e.min(tau)));
     }
 
     /// A crossing hidden between two values of the same sign: the function turns inside the
@@ -219,8 +260,17 @@ impl Derived {
     }
 }
 
+/// A switching function's values and slopes at both ends of an interval.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    f0: f64,
+    f1: f64,
+    d0: f64,
+    d1: f64,
+}
+
 /// The sign just after the instant: of the value, else of the slope, else of the curvature.
-fn sign_of(f: f64, d: f64, curvature: impl FnOnce() -> f64) -> i8 {
+pub fn sign_of(f: f64, d: f64, curvature: impl FnOnce() -> f64) -> i8 {
     let sign = |v: f64| {
         if v > 0.0 {
             1
