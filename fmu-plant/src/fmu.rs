@@ -275,7 +275,10 @@ pub const ACTUATOR_MODEL: EnumerationType = EnumerationType {
 
 const RIG: Rig = Rig::DEFAULT;
 
-/// The virtual rig (`model::rig`): after the car's variables, so their value references stay.
+/// The virtual rig (`model::rig`), declared after the car's variables: within each causality
+/// the rig's come last (its outputs after the car's, in [`RealOutput::ALL`] order). Its
+/// parameters still shift the value references of the inputs and outputs, and so the GUID, as
+/// any change of the interface does.
 const RIG_VARIABLES: &[V] = &[
     V::parameter(
         "actuator",
