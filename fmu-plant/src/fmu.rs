@@ -173,7 +173,7 @@ const OUTPUTS: &[V] = &[
     ),
     V::output(
         RealOutput::TireDeflection.name(),
-        "Tire deflection zu - zr from equilibrium",
+        "Tire deflection zu - zr from equilibrium (zu - pan_position on the hydraulic pan)",
         ROAD,
         Kind::Real(
             Real::unit("m"),
@@ -191,7 +191,8 @@ const OUTPUTS: &[V] = &[
     ),
     V::output(
         RealOutput::TireForceRaw.name(),
-        "Tire law kt*(zr-zu) + bt*(zr'-zu') before lift-off detection",
+        "Tire law kt*(zr-zu) + bt*(zr'-zu') before lift-off detection (the pan's height and \
+         velocity for zr, zr' on the hydraulic pan)",
         ROAD,
         Kind::Real(
             Real::unit("N"),
