@@ -9,7 +9,7 @@
 use fmu_plant::model::{ActuatorModel, Params, Plant, Rig, Vehicle};
 
 /// 2000 psi in Pa, written here from 1 psi = 6894.757293168 Pa.
-const PSI_2000: f64 = 2000.0 * 6894.757_293_168;
+const PSI_2000: f64 = 2000.0 * 6_894.757_293_168;
 
 /// The linear car with the given cylinder models and rig figures.
 fn params(actuator: ActuatorModel, road: ActuatorModel, rig: Rig) -> Params {

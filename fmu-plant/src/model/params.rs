@@ -129,7 +129,7 @@ impl Params {
     /// The suspension actuator's servo, `None` when it is ideal: force limit supply pressure
     /// times piston area, N; rate limit N/s.
     pub fn actuator_servo(&self) -> Option<Servo> {
-        (self.actuator == ActuatorModel::Hydraulic).then(|| Servo {
+        (self.actuator == ActuatorModel::Hydraulic).then_some(Servo {
             tau: self.rig.actuator_tau,
             limit: self.rig.force_limit(),
             rate: self.rig.actuator_rate_max,
@@ -138,7 +138,7 @@ impl Params {
 
     /// The wheel pan's servo, `None` when the road is ideal: stroke m, velocity limit m/s.
     pub fn pan_servo(&self) -> Option<Servo> {
-        (self.road_actuator == ActuatorModel::Hydraulic).then(|| Servo {
+        (self.road_actuator == ActuatorModel::Hydraulic).then_some(Servo {
             tau: self.rig.road_tau,
             limit: self.rig.road_stroke,
             rate: self.rig.road_velocity_max,

@@ -122,8 +122,8 @@ impl Rig {
             ("road_stroke", self.road_stroke),
             ("road_velocity_max", self.road_velocity_max),
         ] {
-            // NaN fails the comparison; +inf (no limit) passes.
-            if !(value > 0.0) {
+            // NaN is refused with the rest; +inf (no limit) passes.
+            if value.is_nan() || value <= 0.0 {
                 return Err(ParamError::NotPositiveLimit { name, value });
             }
         }

@@ -88,7 +88,7 @@ pub fn rate_row(s: &Servo, cyl: Cylinder, mode: ServoMode) -> AugRow {
     }
 }
 
-/// The force on the masses in `mode`: the command `F` (ideal) or the cylinder's force.
+/// The force on the masses: the command `F` (ideal) or the cylinder's force state.
 pub fn force_row(p: &Params) -> AugRow {
     match p.actuator_servo() {
         None => unit(Aug::F),
