@@ -137,7 +137,10 @@ fn qcar_simulate_takes_the_rig_by_item_name() {
     assert_eq!(rows.len(), STEPS + 1);
     for (n, want) in expected.iter().enumerate() {
         let row = &rows[n + 1];
-        assert!((row[1] - want[3]).abs() <= 1e-9 * 5000.0, "F at {n}: {row:?}");
+        assert!(
+            (row[1] - want[3]).abs() <= 1e-9 * 5000.0,
+            "F at {n}: {row:?}"
+        );
         assert!((row[2] - want[4]).abs() <= 1e-12, "pan at {n}: {row:?}");
     }
     std::fs::remove_dir_all(&dir).ok();

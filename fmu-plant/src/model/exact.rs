@@ -1,5 +1,6 @@
 //! Exact propagation between events: matrix exponentials of the augmented mode matrices, cached
-//! per (mode, step length) so a fixed step costs one 6x13 matrix-vector product.
+//! per (mode, step length) so a fixed step costs one 4x11 matrix-vector product (6x13 with a
+//! hydraulic cylinder).
 
 use std::cell::OnceCell;
 
@@ -23,13 +24,20 @@ pub const N_SERVO_SWITCHES: usize = 8;
 /// The servos' switching functions (or their derivatives) as one matrix.
 pub type ServoSwitchMatrix = SMatrix<f64, N_SERVO_SWITCHES, N_AUG>;
 
-/// Number of states in the augmented vector: the mechanics `[zs, zu, zs', zu']` (rows 0..4)
-/// and the cylinders `[FA, ZP]` (rows 11, 12).
-pub const N_STATES: usize = 6;
+/// Entries of the augmented vector before the cylinders' states: the car, its inputs and 1.
+pub const N_CAR: usize = Aug::ONE + 1;
 
-/// The state rows of `exp(M*tau)`, mechanics then cylinders: the inputs' rows are plain
-/// polynomials, advanced in closed form by [`advance`], so only these are needed.
-pub type Propagator = SMatrix<f64, N_STATES, N_AUG>;
+/// The state rows of `exp(M*tau)`: the inputs' rows are plain polynomials, advanced in closed
+/// form by [`advance`], so only these are needed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Propagator {
+    /// Both cylinders ideal: their rows and columns of `M` are zero, so `exp(M*tau)` is the
+    /// car's 11x11 exponential and the identity; this keeps the car's 4 rows on its 11 entries,
+    /// computed exactly as before the rig existed (the same bits, at the same cost).
+    Car(SMatrix<f64, 4, N_CAR>),
+    /// A hydraulic cylinder: the rows of `[zs, zu, zs', zu', FA, zp]` on all 13 entries.
+    Rig(SMatrix<f64, 6, N_AUG>),
+}
 
 /// Sub-interval length for the event search, in radians of the fastest mode: a switching
 /// function, a sum of modes no faster than that, cannot cross zero twice in 0.1 rad unless it
@@ -135,6 +143,8 @@ pub struct Derived {
     cache: Vec<Option<Box<(u64, Propagator)>>>,
     /// Modes of the actuator a slot distinguishes (1 when it is ideal, else 9).
     actuator_modes: usize,
+    /// Both cylinders are ideal: propagate the car alone ([`Propagator::Car`]).
+    ideal: bool,
 }
 
 impl Derived {
@@ -166,6 +176,7 @@ impl Derived {
             max_subinterval: SUBINTERVAL_RADIANS / rho,
             cache: vec![None; slots],
             actuator_modes: modes_of(Cylinder::Actuator),
+            ideal: Cylinder::ALL.iter().all(|cyl| cyl.servo(p).is_none()),
         }
     }
 
@@ -191,17 +202,19 @@ impl Derived {
     pub fn cached(&mut self, mode: Mode, tau: f64) -> &Propagator {
         let key = tau.to_bits();
         let i = self.slot(mode);
-        let entry = self.cache[i].get_or_insert_with(|| Box::new((EMPTY, Propagator::zeros())));
+        let ideal = self.ideal;
+        let entry = self.cache[i]
+            .get_or_insert_with(|| Box::new((EMPTY, Propagator::Car(SMatrix::zeros()))));
         if entry.0 != key {
             let m = &table_in(&self.modes, &self.params, i, mode).m;
-            **entry = (key, propagator(m, tau));
+            **entry = (key, propagator(m, tau, ideal));
         }
         &entry.1
     }
 
     /// The propagator of `mode` over an arbitrary `tau` (not cached).
     pub fn fresh(&self, mode: Mode, tau: f64) -> Propagator {
-        propagator(&self.table(mode).m, tau)
+        propagator(&self.table(mode).m, tau, self.ideal)
     }
 }
 
@@ -219,24 +232,37 @@ fn table_in<'a>(
     modes[i].get_or_init(|| Box::new(ModeTable::new(params, mode)))
 }
 
-/// The state rows of `exp(M*tau)`. `tau` is at most one sub-interval, so `M*tau` is small
-/// and finite and the Pade approximant behind `exp` is well conditioned.
-pub fn propagator(m: &AugMatrix, tau: f64) -> Propagator {
+/// The state rows of `exp(M*tau)`, of the car alone when both cylinders are `ideal`. `tau` is
+/// at most one sub-interval, so `M*tau` is small and finite and the Pade approximant behind
+/// `exp` is well conditioned.
+pub fn propagator(m: &AugMatrix, tau: f64, ideal: bool) -> Propagator {
+    if ideal {
+        let car = (m.fixed_view::<N_CAR, N_CAR>(0, 0) * tau).exp();
+        return Propagator::Car(car.fixed_rows::<4>(0).into_owned());
+    }
     let e = (m * tau).exp();
-    let mut phi = Propagator::zeros();
+    let mut phi = SMatrix::<f64, 6, N_AUG>::zeros();
     phi.fixed_rows_mut::<4>(0).copy_from(&e.fixed_rows::<4>(0));
     phi.set_row(4, &e.row(Aug::FA));
     phi.set_row(5, &e.row(Aug::ZP));
-    phi
+    Propagator::Rig(phi)
 }
 
 /// `y(tau)` from `y(0)`: the states by the propagator, the inputs by their polynomials.
 pub fn advance(phi: &Propagator, y: &AugVector, tau: f64) -> AugVector {
-    let x = phi * y;
     let mut out = *y;
-    out.fixed_rows_mut::<4>(0).copy_from(&x.fixed_rows::<4>(0));
-    out[Aug::FA] = x[4];
-    out[Aug::ZP] = x[5];
+    match phi {
+        Propagator::Car(phi) => {
+            let x = phi * y.fixed_rows::<N_CAR>(0);
+            out.fixed_rows_mut::<4>(0).copy_from(&x);
+        }
+        Propagator::Rig(phi) => {
+            let x = phi * y;
+            out.fixed_rows_mut::<4>(0).copy_from(&x.fixed_rows::<4>(0));
+            out[Aug::FA] = x[4];
+            out[Aug::ZP] = x[5];
+        }
+    }
     for (v, d1, d2) in [(Aug::ZR, Aug::ZR1, Aug::ZR2), (Aug::F, Aug::F1, Aug::F2)] {
         out[v] = y[v] + tau * (y[d1] + 0.5 * tau * y[d2]);
         out[d1] = y[d1] + tau * y[d2];

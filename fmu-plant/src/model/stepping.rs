@@ -148,9 +148,13 @@ impl Derived {
     /// The earliest local time in `(0, len]` just past a sign change of a watched switching
     /// function (the car's, then the servos'), given the exact solution `y0 -> y1` in `mode`.
     fn first_crossing(&self, mode: Mode, y0: &AugVector, y1: &AugVector, len: f64) -> Option<f64> {
+        let car = self.watched.contains(&true);
+        if !car && self.servo_watched.iter().all(|w| !w) {
+            return None;
+        }
         let mut earliest: Option<f64> = None;
         let table = self.table(mode);
-        if self.watched.contains(&true) {
+        if car {
             let (f0, f1) = (table.switch_f * y0, table.switch_f * y1);
             let (d0, d1) = (table.switch_d1 * y0, table.switch_d1 * y1);
             for (k, rows) in table.switches.iter().enumerate() {
