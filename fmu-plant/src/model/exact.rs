@@ -199,6 +199,7 @@ impl Derived {
     }
 
     /// The propagator of `mode` over `tau`, from the cache when `tau` is the cached length.
+    #[inline]
     pub fn cached(&mut self, mode: Mode, tau: f64) -> &Propagator {
         let key = tau.to_bits();
         let i = self.slot(mode);

@@ -16,9 +16,21 @@ use super::servo::{force_row, surface_row, surface_velocity_row, unit};
 /// Number of real outputs.
 pub const N_OUTPUTS: usize = 18;
 
-/// All real outputs of a mode as one matrix on the augmented vector, rows in
-/// [`RealOutput::ALL`] order.
-pub type OutputMatrix = SMatrix<f64, N_OUTPUTS, N_AUG>;
+/// Number of the car's real outputs, the first of [`RealOutput::ALL`]; the rig's follow.
+pub const N_CAR_OUTPUTS: usize = 14;
+
+/// All real outputs of a mode as rows on the augmented vector, in [`RealOutput::ALL`] order:
+/// the car's and the rig's apart, so that the car's cost (and bits) are what they were before
+/// the rig existed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputMatrix {
+    /// The car's outputs.
+    pub car: SMatrix<f64, N_CAR_OUTPUTS, N_AUG>,
+    /// The rig's outputs.
+    pub rig: SMatrix<f64, { N_OUTPUTS - N_CAR_OUTPUTS }, N_AUG>,
+    /// Both cylinders are ideal: the rig's rows are unit rows (scaled, for the pressure).
+    pub ideal: bool,
+}
 
 /// What the plant reports at a communication point. Displacements are relative to the static
 /// equilibrium at t0 (so all are 0 at rest); forces are total forces (static load included);
@@ -273,24 +285,55 @@ pub fn output_matrix(
     switches: &[SwitchRows; 3],
     mode: Mode,
 ) -> OutputMatrix {
-    let mut c = OutputMatrix::zeros();
+    let mut c = OutputMatrix {
+        car: SMatrix::zeros(),
+        rig: SMatrix::zeros(),
+        ideal: p.actuator_servo().is_none() && p.pan_servo().is_none(),
+    };
     for (k, o) in RealOutput::ALL.into_iter().enumerate() {
-        c.set_row(k, &output_row(p, m, switches, mode, o));
+        let row = output_row(p, m, switches, mode, o);
+        match k.checked_sub(N_CAR_OUTPUTS) {
+            None => c.car.set_row(k, &row),
+            Some(r) => c.rig.set_row(r, &row),
+        }
     }
     c
 }
 
-/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: one
-/// matrix-vector product, skipping the columns of inputs that are zero (derivatives mostly
-/// are), which halves its cost.
-pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+/// `c * y` skipping the columns of entries that are zero (derivatives mostly are, and the
+/// cylinders' states with ideal cylinders), which halves its cost; the columns of the car's
+/// entries first, in order, then those of the cylinders.
+fn product<const R: usize>(c: &SMatrix<f64, R, N_AUG>, y: &AugVector) -> SMatrix<f64, R, 1> {
     let mut v = c.column(Aug::ONE) * y[Aug::ONE];
-    for (j, &yj) in y.iter().enumerate() {
-        if j != Aug::ONE && yj != 0.0 {
+    for (j, &yj) in y.iter().enumerate().take(Aug::ONE) {
+        if yj != 0.0 {
             v += c.column(j) * yj;
         }
     }
-    let get = |o: RealOutput| v[o as usize];
+    for j in [Aug::FA, Aug::ZP] {
+        if y[j] != 0.0 {
+            v += c.column(j) * y[j];
+        }
+    }
+    v
+}
+
+/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: two
+/// matrix-vector products (the car's, the rig's).
+pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+    let v = product(&c.car, y);
+    let w = if c.ideal {
+        // Ideal cylinders: the rows are unit rows of F (F/A) and zr, zr' (see `output_row`),
+        // so the product is these entries; read them without it.
+        let ratio = c.rig[(1, Aug::F)];
+        [y[Aug::F], ratio * y[Aug::F], y[Aug::ZR], y[Aug::ZR1]].into()
+    } else {
+        product(&c.rig, y)
+    };
+    let get = |o: RealOutput| match (o as usize).checked_sub(N_CAR_OUTPUTS) {
+        None => v[o as usize],
+        Some(r) => w[r],
+    };
     Outputs {
         zs: get(RealOutput::Zs),
         zu: get(RealOutput::Zu),
@@ -318,5 +361,8 @@ pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64)
 /// `d output / d wrt` in the mode whose output rows are `c` (the mode is held: a partial
 /// never crosses a switch).
 pub fn partial(c: &OutputMatrix, output: RealOutput, wrt: Wrt) -> f64 {
-    c[(output as usize, wrt.index())]
+    match (output as usize).checked_sub(N_CAR_OUTPUTS) {
+        None => c.car[(output as usize, wrt.index())],
+        Some(r) => c.rig[(r, wrt.index())],
+    }
 }

@@ -189,6 +189,7 @@ impl Derived {
 
     /// Lowers `earliest` to the crossing of one switching function (rows `rows`, values and
     /// slopes at the ends `ends` of the interval) if it has one before it.
+    #[inline(always)]
     fn crossing(
         &self,
         mode: Mode,
