@@ -29,6 +29,9 @@ pub const N_CAR: usize = Aug::ONE + 1;
 
 /// The state rows of `exp(M*tau)`: the inputs' rows are plain polynomials, advanced in closed
 /// form by [`advance`], so only these are needed.
+// Both sizes are wanted inline: a propagator lives in a boxed cache slot or briefly on the
+// stack of the root finder, and boxing the larger one would allocate at every evaluation.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Propagator {
     /// Both cylinders ideal: their rows and columns of `M` are zero, so `exp(M*tau)` is the
