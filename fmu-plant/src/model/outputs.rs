@@ -11,13 +11,26 @@ use super::events::{Switch, SwitchRows};
 use super::inputs::Input;
 use super::mode::{Aug, AugMatrix, AugRow, AugVector, Mode, N_AUG};
 use super::params::Params;
+use super::servo::{force_row, surface_row, surface_velocity_row, unit};
 
 /// Number of real outputs.
-pub const N_OUTPUTS: usize = 14;
+pub const N_OUTPUTS: usize = 18;
 
-/// All real outputs of a mode as one matrix on the augmented vector, rows in
-/// [`RealOutput::ALL`] order.
-pub type OutputMatrix = SMatrix<f64, N_OUTPUTS, N_AUG>;
+/// Number of the car's real outputs, the first of [`RealOutput::ALL`]; the rig's follow.
+pub const N_CAR_OUTPUTS: usize = 14;
+
+/// All real outputs of a mode as rows on the augmented vector, in [`RealOutput::ALL`] order:
+/// the car's and the rig's apart, so that the car's cost (and bits) are what they were before
+/// the rig existed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputMatrix {
+    /// The car's outputs.
+    pub car: SMatrix<f64, N_CAR_OUTPUTS, N_AUG>,
+    /// The rig's outputs.
+    pub rig: SMatrix<f64, { N_OUTPUTS - N_CAR_OUTPUTS }, N_AUG>,
+    /// Both cylinders are ideal: the rig's rows are unit rows (scaled, for the pressure).
+    pub ideal: bool,
+}
 
 /// What the plant reports at a communication point. Displacements are relative to the static
 /// equilibrium at t0 (so all are 0 at rest); forces are total forces (static load included);
@@ -52,6 +65,17 @@ pub struct Outputs {
     pub damper_force: f64,
     /// Time spent without tire contact since t0, s.
     pub airborne_time: f64,
+    /// Force the actuator delivers between the masses, N: `F` when ideal, the hydraulic
+    /// cylinder's force when not.
+    pub actuator_force: f64,
+    /// The actuator's load pressure `actuator_force / piston_area`, Pa.
+    pub load_pressure: f64,
+    /// Height of the surface under the tire from its initial value (the wheel pan's
+    /// displacement from mid-stroke), m: `zr - zr0` when the road is ideal.
+    pub pan_position: f64,
+    /// Velocity of that surface, m/s (the road's `zr'` over the step when ideal: 0 for a held
+    /// road; a jump is an impulse, not a velocity).
+    pub pan_velocity: f64,
     /// The tire touches the road.
     pub in_contact: bool,
     /// The spring sits on its seat.
@@ -89,6 +113,14 @@ pub enum RealOutput {
     DamperForce,
     /// [`Outputs::airborne_time`] (depends on no input or state: its partials are 0).
     AirborneTime,
+    /// [`Outputs::actuator_force`].
+    ActuatorForce,
+    /// [`Outputs::load_pressure`].
+    LoadPressure,
+    /// [`Outputs::pan_position`].
+    PanPosition,
+    /// [`Outputs::pan_velocity`].
+    PanVelocity,
 }
 
 impl RealOutput {
@@ -108,6 +140,10 @@ impl RealOutput {
         RealOutput::SpringForceRaw,
         RealOutput::DamperForce,
         RealOutput::AirborneTime,
+        RealOutput::ActuatorForce,
+        RealOutput::LoadPressure,
+        RealOutput::PanPosition,
+        RealOutput::PanVelocity,
     ];
 }
 
@@ -129,6 +165,10 @@ impl RealOutput {
             RealOutput::SpringForceRaw => "spring_force_raw",
             RealOutput::DamperForce => "damper_force",
             RealOutput::AirborneTime => "airborne_time",
+            RealOutput::ActuatorForce => "actuator_force",
+            RealOutput::LoadPressure => "load_pressure",
+            RealOutput::PanPosition => "pan_position",
+            RealOutput::PanVelocity => "pan_velocity",
         }
     }
 
@@ -156,6 +196,10 @@ impl Outputs {
             RealOutput::SpringForceRaw => self.spring_force_raw,
             RealOutput::DamperForce => self.damper_force,
             RealOutput::AirborneTime => self.airborne_time,
+            RealOutput::ActuatorForce => self.actuator_force,
+            RealOutput::LoadPressure => self.load_pressure,
+            RealOutput::PanPosition => self.pan_position,
+            RealOutput::PanVelocity => self.pan_velocity,
         }
     }
 }
@@ -208,11 +252,6 @@ fn output_row(
     mode: Mode,
     output: RealOutput,
 ) -> AugRow {
-    let unit = |i: usize| {
-        let mut r = AugRow::zeros();
-        r[i] = 1.0;
-        r
-    };
     let tire_law = switches[Switch::TireLaw as usize].f;
     let spring_law = switches[Switch::SpringLaw as usize].f;
     match output {
@@ -223,7 +262,7 @@ fn output_row(
         RealOutput::ZsDdot => m.fixed_rows::<1>(Aug::VS).into_owned(),
         RealOutput::ZuDdot => m.fixed_rows::<1>(Aug::VU).into_owned(),
         RealOutput::SuspDeflection => unit(Aug::ZS) - unit(Aug::ZU),
-        RealOutput::TireDeflection => unit(Aug::ZU) - unit(Aug::ZR),
+        RealOutput::TireDeflection => unit(Aug::ZU) - surface_row(p),
         RealOutput::TireForce if mode.contact => tire_law,
         RealOutput::TireForceRaw => tire_law,
         RealOutput::SpringForce if mode.seated => spring_law,
@@ -232,6 +271,10 @@ fn output_row(
         RealOutput::TireForce | RealOutput::SpringForce | RealOutput::AirborneTime => {
             AugRow::zeros()
         }
+        RealOutput::ActuatorForce => force_row(p),
+        RealOutput::LoadPressure => force_row(p) / p.rig.piston_area,
+        RealOutput::PanPosition => surface_row(p),
+        RealOutput::PanVelocity => surface_velocity_row(p, &mode),
     }
 }
 
@@ -242,24 +285,55 @@ pub fn output_matrix(
     switches: &[SwitchRows; 3],
     mode: Mode,
 ) -> OutputMatrix {
-    let mut c = OutputMatrix::zeros();
+    let mut c = OutputMatrix {
+        car: SMatrix::zeros(),
+        rig: SMatrix::zeros(),
+        ideal: p.actuator_servo().is_none() && p.pan_servo().is_none(),
+    };
     for (k, o) in RealOutput::ALL.into_iter().enumerate() {
-        c.set_row(k, &output_row(p, m, switches, mode, o));
+        let row = output_row(p, m, switches, mode, o);
+        match k.checked_sub(N_CAR_OUTPUTS) {
+            None => c.car.set_row(k, &row),
+            Some(r) => c.rig.set_row(r, &row),
+        }
     }
     c
 }
 
-/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: one
-/// matrix-vector product, skipping the columns of inputs that are zero (derivatives mostly
-/// are), which halves its cost.
-pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+/// `c * y` skipping the columns of entries that are zero (derivatives mostly are, and the
+/// cylinders' states with ideal cylinders), which halves its cost; the columns of the car's
+/// entries first, in order, then those of the cylinders.
+fn product<const R: usize>(c: &SMatrix<f64, R, N_AUG>, y: &AugVector) -> SMatrix<f64, R, 1> {
     let mut v = c.column(Aug::ONE) * y[Aug::ONE];
     for (j, &yj) in y.iter().enumerate().take(Aug::ONE) {
         if yj != 0.0 {
             v += c.column(j) * yj;
         }
     }
-    let get = |o: RealOutput| v[o as usize];
+    for j in [Aug::FA, Aug::ZP] {
+        if y[j] != 0.0 {
+            v += c.column(j) * y[j];
+        }
+    }
+    v
+}
+
+/// All outputs at augmented state `y` in `mode`, whose output rows are `c`: two
+/// matrix-vector products (the car's, the rig's).
+pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64) -> Outputs {
+    let v = product(&c.car, y);
+    let w = if c.ideal {
+        // Ideal cylinders: the rows are unit rows of F (F/A) and zr, zr' (see `output_row`),
+        // so the product is these entries; read them without it.
+        let ratio = c.rig[(1, Aug::F)];
+        [y[Aug::F], ratio * y[Aug::F], y[Aug::ZR], y[Aug::ZR1]].into()
+    } else {
+        product(&c.rig, y)
+    };
+    let get = |o: RealOutput| match (o as usize).checked_sub(N_CAR_OUTPUTS) {
+        None => v[o as usize],
+        Some(r) => w[r],
+    };
     Outputs {
         zs: get(RealOutput::Zs),
         zu: get(RealOutput::Zu),
@@ -275,6 +349,10 @@ pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64)
         spring_force_raw: get(RealOutput::SpringForceRaw),
         damper_force: get(RealOutput::DamperForce),
         airborne_time,
+        actuator_force: get(RealOutput::ActuatorForce),
+        load_pressure: get(RealOutput::LoadPressure),
+        pan_position: get(RealOutput::PanPosition),
+        pan_velocity: get(RealOutput::PanVelocity),
         in_contact: mode.contact,
         spring_seated: mode.seated,
     }
@@ -283,5 +361,8 @@ pub fn evaluate(c: &OutputMatrix, mode: Mode, y: &AugVector, airborne_time: f64)
 /// `d output / d wrt` in the mode whose output rows are `c` (the mode is held: a partial
 /// never crosses a switch).
 pub fn partial(c: &OutputMatrix, output: RealOutput, wrt: Wrt) -> f64 {
-    c[(output as usize, wrt.index())]
+    match (output as usize).checked_sub(N_CAR_OUTPUTS) {
+        None => c.car[(output as usize, wrt.index())],
+        Some(r) => c.rig[(r, wrt.index())],
+    }
 }
