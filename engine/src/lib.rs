@@ -35,5 +35,6 @@ pub mod pacer;
 pub mod participant;
 pub mod results;
 pub mod road;
+pub mod sensors;
 pub mod ssp;
 pub mod system;

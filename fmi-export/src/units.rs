@@ -29,6 +29,8 @@ const KNOWN: &[(&str, i32, i32, i32, Displays)] = &[
         &[("MPa", 1e-6), ("psi", 1.0 / 6_894.757_293_168)],
     ),
     ("1/s", 0, 0, -1, &[("Hz", 1.0)]),
+    ("1/m", 0, -1, 0, &[]),
+    ("N2.s", 2, 2, -3, &[]),
 ];
 
 /// The UnitDefinitions entry of `name`, or `None` for a unit this table does not know.

@@ -22,6 +22,7 @@ impl Registry {
             .with("fmu", kinds::fmu::read)
             .with("road", kinds::road::read)
             .with("table", kinds::table::read)
+            .with("sensors", kinds::sensors::read)
     }
 
     /// Adds (or replaces) a kind, for applications with participants of their own.

@@ -4,4 +4,5 @@
 
 pub mod fmu;
 pub mod road;
+pub mod sensors;
 pub mod table;

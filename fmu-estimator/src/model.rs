@@ -1,0 +1,54 @@
+//! The estimator: plain safe Rust, no FFI.
+//!
+//! The quarter car of `physics.md`, linear (tire always in contact, spring always seated), its
+//! states measured from the static equilibrium, with the road as two more states:
+//!
+//! ```text
+//! x = [zs, zs', zu, zu', zr, zr']
+//! ms*zs'' =  ks*(zu - zs) + bs*(zu' - zs') + F                                  + wb
+//! mu*zu'' = -ks*(zu - zs) - bs*(zu' - zs') - F + kt*(zr - zu) + bt*(zr' - zu') + ww
+//! zr''    = -(a + b)*zr' - a*b*zr + c*w                        (the road, see [`shaping`])
+//! y = [zs'', zu'', zs - zu] + v                                (what the car measures)
+//! ```
+//!
+//! `wb`, `ww` are white model-error forces (intensity `force_noise`), `w` is unit white noise,
+//! `v` the sensors' white noise (standard deviations `sigma_*`). The actuator force `F` is a
+//! known input (0 for a passive car).
+//!
+//! - [`params`]: the vehicle, the road model, the noise levels and the smoother lag;
+//! - [`shaping`]: the ISO 8608 shaping filter and the PSD it gives;
+//! - [`linear`]: the continuous matrices;
+//! - [`discrete`]: their exact discretisation over a step (matrix exponentials, Van Loan);
+//! - [`smoother`]: the fixed-lag smoother of the road;
+//! - [`estimator`]: the filter and smoother together, one measurement per communication point.
+
+pub mod discrete;
+pub mod estimator;
+pub mod linear;
+pub mod params;
+pub mod shaping;
+pub mod smoother;
+
+pub use estimator::{Estimate, Estimator, Measurement};
+pub use params::{EstimatorParams, Noise, ParamError, RoadClass, RoadModel};
+
+/// Number of states.
+pub const N: usize = 6;
+/// Number of measurements.
+pub const M: usize = 3;
+
+/// Index of each state in `x`.
+pub mod state {
+    pub const ZS: usize = 0;
+    pub const ZS_DOT: usize = 1;
+    pub const ZU: usize = 2;
+    pub const ZU_DOT: usize = 3;
+    pub const ZR: usize = 4;
+    pub const ZR_DOT: usize = 5;
+}
+
+pub type Vector = nalgebra::SVector<f64, N>;
+pub type Matrix = nalgebra::SMatrix<f64, N, N>;
+pub type MeasVector = nalgebra::SVector<f64, M>;
+pub type MeasMatrix = nalgebra::SMatrix<f64, M, N>;
+pub type MeasSquare = nalgebra::SMatrix<f64, M, M>;
