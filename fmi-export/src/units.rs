@@ -30,7 +30,6 @@ const KNOWN: &[(&str, i32, i32, i32, Displays)] = &[
     ),
     ("1/s", 0, 0, -1, &[("Hz", 1.0)]),
     ("1/m", 0, -1, 0, &[]),
-    ("N2.s", 2, 2, -3, &[]),
 ];
 
 /// The UnitDefinitions entry of `name`, or `None` for a unit this table does not know.

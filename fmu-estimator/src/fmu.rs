@@ -171,11 +171,19 @@ const NOISE: &[V] = &[
         ),
     ),
     V::parameter(
-        "force_noise",
-        "Two-sided intensity of a white model-error force on the body and one on the wheel",
+        "sigma_force",
+        "Standard deviation of the unexplained force on the body (and on the wheel): model error",
         Kind::Real(
-            Real::unit("N2.s").start(DEFAULT.noise.force_noise).min(0.0),
-            field!(params.noise.force_noise),
+            Real::unit("N").start(DEFAULT.noise.sigma_force).min(0.0),
+            field!(params.noise.sigma_force),
+        ),
+    ),
+    V::parameter(
+        "tau_force",
+        "Correlation time of the unexplained forces, > 0",
+        Kind::Real(
+            Real::unit("s").start(DEFAULT.noise.tau_force).min(0.0),
+            field!(params.noise.tau_force),
         ),
     ),
     V::parameter(

@@ -4,16 +4,23 @@
 //! states measured from the static equilibrium, with the road as two more states:
 //!
 //! ```text
-//! x = [zs, zs', zu, zu', zr, zr']
-//! ms*zs'' =  ks*(zu - zs) + bs*(zu' - zs') + F                                  + wb
-//! mu*zu'' = -ks*(zu - zs) - bs*(zu' - zs') - F + kt*(zr - zu) + bt*(zr' - zu') + ww
+//! x = [zs, zs', zu, zu', zr, zr', fb, fw]
+//! ms*zs'' =  ks*(zu - zs) + bs*(zu' - zs') + F                                  + fb
+//! mu*zu'' = -ks*(zu - zs) - bs*(zu' - zs') - F + kt*(zr - zu) + bt*(zr' - zu') + fw
 //! zr''    = -(a + b)*zr' - a*b*zr + c*w                        (the road, see [`shaping`])
+//! fb'     = -fb/tau + sqrt(2/tau)*sigma_force*wb,  fw' likewise with ww
 //! y = [zs'', zu'', zs - zu] + v                                (what the car measures)
 //! ```
 //!
-//! `wb`, `ww` are white model-error forces (intensity `force_noise`), `w` is unit white noise,
-//! `v` the sensors' white noise (standard deviations `sigma_*`). The actuator force `F` is a
-//! known input (0 for a passive car).
+//! `fb`, `fw` are the forces on body and wheel the linear model with these parameters does not
+//! explain (a car off its nominal values, friction, lift-off): first-order Gauss-Markov
+//! processes of standard deviation `sigma_force` and correlation time `tau_force`, estimated
+//! as states. They are states, not white noise on the velocities, because an accelerometer
+//! measures every force: white force noise would reach the measured accelerations directly,
+//! and a filter that ignored that would believe the body's velocity random-walks unseen and
+//! stop integrating its accelerometers. `w`, `wb`, `ww` are unit white noise, `v` the
+//! sensors' white noise (standard deviations `sigma_*`). The actuator force `F` is a known
+//! input (0 for a passive car).
 //!
 //! - [`params`]: the vehicle, the road model, the noise levels and the smoother lag;
 //! - [`shaping`]: the ISO 8608 shaping filter and the PSD it gives;
@@ -33,7 +40,7 @@ pub use estimator::{Estimate, Estimator, Measurement};
 pub use params::{EstimatorParams, Noise, ParamError, RoadClass, RoadModel};
 
 /// Number of states.
-pub const N: usize = 6;
+pub const N: usize = 8;
 /// Number of measurements.
 pub const M: usize = 3;
 
@@ -45,6 +52,8 @@ pub mod state {
     pub const ZU_DOT: usize = 3;
     pub const ZR: usize = 4;
     pub const ZR_DOT: usize = 5;
+    pub const FB: usize = 6;
+    pub const FW: usize = 7;
 }
 
 pub type Vector = nalgebra::SVector<f64, N>;

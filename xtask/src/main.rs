@@ -12,8 +12,8 @@ usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
 
        cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE]
 
-Builds the FMU libraries and writes target/fmu/QuarterCar.fmu and target/fmu/SuspensionController.fmu,
-each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64).
+Builds the FMU libraries and writes target/fmu/QuarterCar.fmu, target/fmu/SuspensionController.fmu
+and target/fmu/RoadEstimator.fmu, each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64).
   --platform LIST             build only these platforms, e.g. linux64 or linux64,win64 (default: all)
   --debug                     package debug builds instead of release builds
   --out-dir DIR               write the .fmu files to DIR (default: target/fmu)

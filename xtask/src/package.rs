@@ -26,6 +26,7 @@ pub struct FmuSpec {
 pub fn fmus() -> Vec<FmuSpec> {
     use fmi_export::Model;
     use fmu_controller::SuspensionController;
+    use fmu_estimator::RoadEstimator;
     use fmu_plant::QuarterCar;
     vec![
         FmuSpec {
@@ -41,6 +42,13 @@ pub fn fmus() -> Vec<FmuSpec> {
             model_identifier: SuspensionController::INFO.model_identifier,
             model_description: fmi_export::model_description_xml::<SuspensionController>,
             documentation: crate::documentation::page::<SuspensionController>,
+        },
+        FmuSpec {
+            package: "fmu-estimator-binary",
+            library: "road_estimator",
+            model_identifier: RoadEstimator::INFO.model_identifier,
+            model_description: fmi_export::model_description_xml::<RoadEstimator>,
+            documentation: crate::documentation::page::<RoadEstimator>,
         },
     ]
 }

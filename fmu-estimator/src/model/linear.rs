@@ -4,12 +4,11 @@ use nalgebra::{SMatrix, SVector};
 
 use super::params::EstimatorParams;
 use super::shaping::Shaping;
-use super::state::{ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT};
+use super::state::{FB, FW, ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT};
 use super::{M, MeasMatrix, N};
 
-/// The continuous model's matrices. `G w` has three white inputs: the body force, the wheel
-/// force (each of intensity `force_noise`) and the road's unit noise, so `Qc = G S Gᵀ` is
-/// diagonal in the velocity rows.
+/// The continuous model's matrices. `G w` has three white inputs: the road's and the two
+/// model-error forces', so `Qc = G S Gᵀ` is diagonal in their rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Continuous {
     pub a: SMatrix<f64, N, N>,
@@ -47,6 +46,12 @@ impl Continuous {
         a[(ZU_DOT, ZU_DOT)] = -(bs + bt) / mu;
         a[(ZU_DOT, ZR)] = kt / mu;
         a[(ZU_DOT, ZR_DOT)] = bt / mu;
+        // The forces the model does not explain, and their Gauss-Markov dynamics.
+        a[(ZS_DOT, FB)] = 1.0 / ms;
+        a[(ZU_DOT, FW)] = 1.0 / mu;
+        let tau = p.noise.tau_force;
+        a[(FB, FB)] = -1.0 / tau;
+        a[(FW, FW)] = -1.0 / tau;
         // Road: zr'' = -(a + b) zr' - a b zr + c w.
         a[(ZR_DOT, ZR)] = -shaping.a * shaping.b;
         a[(ZR_DOT, ZR_DOT)] = -(shaping.a + shaping.b);
@@ -56,8 +61,9 @@ impl Continuous {
         b[ZU_DOT] = -1.0 / mu;
 
         let mut qc = SMatrix::<f64, N, N>::zeros();
-        qc[(ZS_DOT, ZS_DOT)] = p.noise.force_noise / (ms * ms);
-        qc[(ZU_DOT, ZU_DOT)] = p.noise.force_noise / (mu * mu);
+        let force_intensity = 2.0 * p.noise.sigma_force.powi(2) / tau;
+        qc[(FB, FB)] = force_intensity;
+        qc[(FW, FW)] = force_intensity;
         qc[(ZR_DOT, ZR_DOT)] = shaping.c * shaping.c;
 
         // y = [zs'', zu'', zs - zu]: the acceleration rows of A and B, and the deflection.

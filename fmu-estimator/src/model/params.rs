@@ -98,10 +98,12 @@ pub struct Noise {
     pub sigma_zu_ddot: f64,
     /// Standard deviation of one sample of the ride-height (deflection) sensor, m.
     pub sigma_susp_deflection: f64,
-    /// Two-sided intensity of a white model-error force on the body and one on the wheel,
-    /// N^2 s: what the linear model with these parameters does not explain (a car off its
-    /// nominal values, lift-off, friction).
-    pub force_noise: f64,
+    /// Standard deviation of the force on the body, and of the one on the wheel, that the
+    /// linear model with these parameters does not explain (a car off its nominal values,
+    /// friction, lift-off), N.
+    pub sigma_force: f64,
+    /// Their correlation time, s (> 0).
+    pub tau_force: f64,
 }
 
 impl Noise {
@@ -112,7 +114,8 @@ impl Noise {
         sigma_zs_ddot: 0.05,
         sigma_zu_ddot: 0.05,
         sigma_susp_deflection: 2e-4,
-        force_noise: 100.0,
+        sigma_force: 50.0,
+        tau_force: 0.05,
     };
 }
 
@@ -149,6 +152,7 @@ impl EstimatorParams {
             ("sigma_zs_ddot", n.sigma_zs_ddot),
             ("sigma_zu_ddot", n.sigma_zu_ddot),
             ("sigma_susp_deflection", n.sigma_susp_deflection),
+            ("tau_force", n.tau_force),
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -159,7 +163,7 @@ impl EstimatorParams {
             ("ks", v.ks),
             ("bs", v.bs),
             ("bt", v.bt),
-            ("force_noise", n.force_noise),
+            ("sigma_force", n.sigma_force),
             ("smoother_lag", self.smoother_lag),
         ];
         for (name, value) in non_negative {

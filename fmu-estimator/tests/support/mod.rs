@@ -16,12 +16,13 @@ pub const H: f64 = 1e-3;
 
 /// The sensors of `experiments/estimate_iso_c.toml`, sampled at every point (1 kHz).
 pub fn car_sensors(seed: u64) -> SensorsSpec {
-    let signal = |name: &str, sigma, bias, resolution, range| SignalSpec {
+    let exact = std::env::var("EXACT").is_ok();
+    let signal = |name: &str, sigma: f64, bias: f64, resolution: f64, range| SignalSpec {
         name: name.to_owned(),
         output: None,
-        sigma,
-        bias,
-        resolution,
+        sigma: if exact { 0.0 } else { sigma },
+        bias: if exact { 0.0 } else { bias },
+        resolution: if exact { 0.0 } else { resolution },
         rate: None,
         range: Some(range),
     };
@@ -29,7 +30,7 @@ pub fn car_sensors(seed: u64) -> SensorsSpec {
         seed,
         rate: None,
         signals: vec![
-            signal("zs_ddot", 0.048, 0.02, 0.0096, [-19.6, 19.6]),
+            signal("zs_ddot", 0.048, std::env::var("NOBIAS").map_or(0.02, |_| 0.0), 0.0096, [-19.6, 19.6]),
             signal("zu_ddot", 0.048, 0.05, 0.0383, [-78.5, 78.5]),
             signal("susp_deflection", 2e-4, 5e-4, 2e-4, [-0.1, 0.1]),
         ],
