@@ -3,7 +3,9 @@
 
 use std::cell::OnceCell;
 
-use crate::model::state::{ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT};
+use crate::model::state::{
+    BIAS_DEFLECTION, BIAS_ZS_DDOT, BIAS_ZU_DDOT, ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT,
+};
 use crate::model::{Estimate, Estimator, EstimatorParams, Measurement, RoadClass};
 use fmi_export::variables::{
     Access, Enumeration, EnumerationItem, EnumerationType, Kind, Real, count, table,
@@ -187,6 +189,24 @@ const NOISE: &[V] = &[
         ),
     ),
     V::parameter(
+        "sigma_bias_acc",
+        "Standard deviation of each accelerometer's bias before the run (estimated as a state)",
+        Kind::Real(
+            Real::unit("m/s2").start(DEFAULT.noise.sigma_bias_acc).min(0.0),
+            field!(params.noise.sigma_bias_acc),
+        ),
+    ),
+    V::parameter(
+        "sigma_bias_deflection",
+        "Standard deviation of the ride-height sensor's bias before the run (estimated as a state)",
+        Kind::Real(
+            Real::unit("m")
+                .start(DEFAULT.noise.sigma_bias_deflection)
+                .min(0.0),
+            field!(params.noise.sigma_bias_deflection),
+        ),
+    ),
+    V::parameter(
         "smoother_lag",
         "How far behind the present zr_smoothed is (rounded to whole steps of the first step)",
         Kind::Real(
@@ -261,6 +281,33 @@ const OUTPUTS: &[V] = &[
         "Estimated wheel velocity",
         MEASURED,
         Kind::Real(Real::unit("m/s"), Access::read(|e| e.with(|o| o.x[ZU_DOT]))),
+    ),
+    V::output(
+        "bias_zs_ddot_hat",
+        "Estimated bias of the body accelerometer",
+        MEASURED,
+        Kind::Real(
+            Real::unit("m/s2"),
+            Access::read(|e| e.with(|o| o.x[BIAS_ZS_DDOT])),
+        ),
+    ),
+    V::output(
+        "bias_zu_ddot_hat",
+        "Estimated bias of the wheel accelerometer",
+        MEASURED,
+        Kind::Real(
+            Real::unit("m/s2"),
+            Access::read(|e| e.with(|o| o.x[BIAS_ZU_DDOT])),
+        ),
+    ),
+    V::output(
+        "bias_susp_deflection_hat",
+        "Estimated bias of the ride-height sensor",
+        MEASURED,
+        Kind::Real(
+            Real::unit("m"),
+            Access::read(|e| e.with(|o| o.x[BIAS_DEFLECTION])),
+        ),
     ),
     V::output(
         "zr_smoothed",

@@ -4,12 +4,13 @@
 //! states measured from the static equilibrium, with the road as two more states:
 //!
 //! ```text
-//! x = [zs, zs', zu, zu', zr, zr', fb, fw]
+//! x = [zs, zs', zu, zu', zr, zr', fb, fw, bs, bu, bd]
 //! ms*zs'' =  ks*(zu - zs) + bs*(zu' - zs') + F                                  + fb
 //! mu*zu'' = -ks*(zu - zs) - bs*(zu' - zs') - F + kt*(zr - zu) + bt*(zr' - zu') + fw
 //! zr''    = -(a + b)*zr' - a*b*zr + c*w                        (the road, see [`shaping`])
 //! fb'     = -fb/tau + sqrt(2/tau)*sigma_force*wb,  fw' likewise with ww
-//! y = [zs'', zu'', zs - zu] + v                                (what the car measures)
+//! bs' = bu' = bd' = 0                                          (the sensors' biases)
+//! y = [zs'' + bs, zu'' + bu, zs - zu + bd] + v                 (what the car measures)
 //! ```
 //!
 //! `fb`, `fw` are the forces on body and wheel the linear model with these parameters does not
@@ -20,7 +21,9 @@
 //! and a filter that ignored that would believe the body's velocity random-walks unseen and
 //! stop integrating its accelerometers. `w`, `wb`, `ww` are unit white noise, `v` the
 //! sensors' white noise (standard deviations `sigma_*`). The actuator force `F` is a known
-//! input (0 for a passive car).
+//! input (0 for a passive car). The sensors' biases are constants the filter estimates,
+//! starting from a standard deviation of `sigma_bias_acc` (each accelerometer) and
+//! `sigma_bias_deflection` (the ride-height sensor): a bias left unmodelled reads as a road.
 //!
 //! - [`params`]: the vehicle, the road model, the noise levels and the smoother lag;
 //! - [`shaping`]: the ISO 8608 shaping filter and the PSD it gives;
@@ -40,7 +43,7 @@ pub use estimator::{Estimate, Estimator, Measurement};
 pub use params::{EstimatorParams, Noise, ParamError, RoadClass, RoadModel};
 
 /// Number of states.
-pub const N: usize = 8;
+pub const N: usize = 11;
 /// Number of measurements.
 pub const M: usize = 3;
 
@@ -54,6 +57,9 @@ pub mod state {
     pub const ZR_DOT: usize = 5;
     pub const FB: usize = 6;
     pub const FW: usize = 7;
+    pub const BIAS_ZS_DDOT: usize = 8;
+    pub const BIAS_ZU_DDOT: usize = 9;
+    pub const BIAS_DEFLECTION: usize = 10;
 }
 
 pub type Vector = nalgebra::SVector<f64, N>;

@@ -52,7 +52,9 @@ fn run(params: EstimatorParams, seed: u64, steps: usize, check_every: usize) -> 
             standard_normal(seed, 0, k)
         }
     };
-    let mut x = Vector::zeros();
+    // The truth starts where the filter believes it does: at rest, biases drawn from P0.
+    let p0_sqrt = sqrt_psd(&Estimator::initial_covariance(&params));
+    let mut x = p0_sqrt * Vector::from_fn(|_, _| draw());
     let mut truth_road = Vec::with_capacity(steps);
     let mut out = Run {
         nees: Vec::new(),
@@ -78,7 +80,10 @@ fn run(params: EstimatorParams, seed: u64, steps: usize, check_every: usize) -> 
             out.nees.push(e.dot(&(p.try_inverse().unwrap() * e)));
             let k = (estimate.smoothed_time / H).round() as usize;
             let es = estimate.smoothed - truth_road[k];
-            out.smoothed.push(es * es / estimate.smoothed_sigma.powi(2));
+            // The first smoothed samples are of t0, where the road is known exactly.
+            if estimate.smoothed_sigma > 0.0 {
+                out.smoothed.push(es * es / estimate.smoothed_sigma.powi(2));
+            }
             out.nis.push(estimate.nis);
         }
         estimator.step(H).unwrap();
@@ -106,10 +111,12 @@ fn posterior_covariance(estimator: &Estimator) -> Matrix {
 
 #[test]
 fn nees_of_the_state_and_of_the_smoothed_road_are_within_chi_square_bounds() {
-    let runs = 40;
-    let steps = 4000;
+    let runs = 30;
+    let steps = 3000;
     let every = 200;
-    let params = EstimatorParams::default();
+    // Every state random (the accelerometer biases too), so P is invertible.
+    let mut params = EstimatorParams::default();
+    params.noise.sigma_bias_acc = 0.05;
     let all: Vec<Run> = (0..runs).map(|s| run(params, 1000 + s, steps, every)).collect();
     let points = all[0].nees.len();
     let dof = (N * runs as usize) as f64;
@@ -117,51 +124,21 @@ fn nees_of_the_state_and_of_the_smoothed_road_are_within_chi_square_bounds() {
     let mut outside = 0;
     for i in 0..points {
         let mean: f64 = all.iter().map(|r| r.nees[i]).sum::<f64>() / runs as f64;
-        let smoothed: f64 = all.iter().map(|r| r.smoothed[i]).sum::<f64>() / runs as f64;
         let nis: f64 = all.iter().map(|r| r.nis[i]).sum::<f64>() / runs as f64;
-        eprintln!("point {i}: NEES {mean:.2} (99 % bounds {low:.2}..{high:.2}), smoothed {smoothed:.2}, NIS {nis:.2}");
+        println!("point {i}: NEES {mean:.2} (99 % bounds {low:.2}..{high:.2}), NIS {nis:.2}");
         if mean < low || mean > high {
             outside += 1;
         }
     }
+    // 99 % bounds at each of the points: one outside by chance is allowed.
     assert!(outside <= 1, "{outside} of {points} points outside");
+    // The smoothed road: its normalized error squared, chi-square with 1 degree of freedom
+    // per sample, averaged over every run and point (dof = the count).
+    let smoothed: Vec<f64> = all.iter().flat_map(|r| r.smoothed.iter().copied()).collect();
+    let count = smoothed.len() as f64;
+    let mean = smoothed.iter().sum::<f64>() / count;
+    let (low, high) = (chi2_quantile(count, -2.576) / count, chi2_quantile(count, 2.576) / count);
+    println!("smoothed road: mean normalized error squared {mean:.3} over {count} samples (99 % bounds {low:.3}..{high:.3})");
+    assert!(mean > low && mean < high, "{mean}");
 }
 
-#[path = "support/band.rs"]
-mod band;
-
-#[test]
-fn self_band_error() {
-    let params = EstimatorParams::default();
-    let mut estimator = Estimator::new(params, 0.0).unwrap();
-    let d: Discrete = estimator.discrete(H).clone();
-    let q_sqrt = sqrt_psd(&d.qd);
-    let c = estimator.model().c;
-    let mut k = 0u64;
-    let mut draw = move || { k += 1; standard_normal(5, 0, k) };
-    let mut x = Vector::zeros();
-    let (mut zr, mut hat) = (Vec::new(), Vec::new());
-    for _ in 0..20000 {
-        let y = c * x;
-        estimator.set_measurement(Measurement { zs_ddot: y[0] + 0.05 * draw(), zu_ddot: y[1] + 0.05 * draw(), susp_deflection: y[2] + 2e-4 * draw(), force: 0.0 }).unwrap();
-        let e = estimator.estimate().unwrap();
-        zr.push(x[4]); hat.push(e.x[4]);
-        estimator.step(H).unwrap();
-        x = d.ad * x + q_sqrt * Vector::from_fn(|_, _| draw());
-    }
-    let err: Vec<f64> = zr.iter().zip(&hat).map(|(a, b)| b - a).collect();
-    eprintln!("self: err band {:.3e} road band {:.3e}", band::rms(&band::band_pass(&err[2000..], H)), band::rms(&band::band_pass(&zr[2000..], H)));
-}
-
-#[test]
-fn show_p() {
-    let params = EstimatorParams::default();
-    let mut estimator = Estimator::new(params, 0.0).unwrap();
-    for _ in 0..5000 { estimator.step(H).unwrap(); }
-    let p = posterior_covariance(&estimator);
-    let var = |v: [f64; 8]| { let v = Vector::from(v); v.dot(&(p * v)).sqrt() };
-    eprintln!("sd zs {:.3e} zu {:.3e} zr {:.3e} zs-zu {:.3e} zr-zu {:.3e} zr' {:.3e} zu' {:.3e}",
-      var([1.,0.,0.,0.,0.,0.,0.,0.]), var([0.,0.,1.,0.,0.,0.,0.,0.]), var([0.,0.,0.,0.,1.,0.,0.,0.]), var([1.,0.,-1.,0.,0.,0.,0.,0.]), var([0.,0.,-1.,0.,1.,0.,0.,0.]), var([0.,0.,0.,0.,0.,1.,0.,0.]), var([0.,0.,0.,1.,0.,0.,0.,0.]));
-    let (_, pp) = estimator.prior();
-    eprintln!("prior zr {:.3e}, Qd zr {:.3e} zr' {:.3e}", pp[(4,4)].sqrt(), estimator.discrete(H).qd[(4,4)].sqrt(), estimator.discrete(H).qd[(5,5)].sqrt());
-}

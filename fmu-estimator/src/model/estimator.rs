@@ -5,8 +5,9 @@
 //! t_n use the measurement at t_n: direct feedthrough); [`Estimator::step`] commits that
 //! correction, refines the smoother's past samples, and predicts to t_n+1 with the exact
 //! discretisation of the step. The run starts where the plant starts: at rest in the static
-//! equilibrium on the road at t0, so the state starts at 0 with covariance 0, and the road is
-//! relative to its height at t0.
+//! equilibrium on the road at t0, so the state starts at 0 with covariance 0 (but for the
+//! sensors' biases, see [`Estimator::initial_covariance`]), and the road is relative to its
+//! height at t0.
 
 use nalgebra::Cholesky;
 use serde::{Deserialize, Serialize};
@@ -16,7 +17,7 @@ use super::discrete::Discrete;
 use super::linear::Continuous;
 use super::params::{EstimatorParams, ParamError};
 use super::smoother::{Entry, MAX_LAG_STEPS, Smoother};
-use super::state::ZR;
+use super::state::{BIAS_DEFLECTION, BIAS_ZS_DDOT, BIAS_ZU_DDOT, ZR};
 use super::{M, Matrix, MeasSquare, MeasVector, N, Vector};
 
 /// What the car measures at a communication point, and the force it applied.
@@ -128,11 +129,22 @@ impl Estimator {
             params,
             time: start_time,
             prior_x: Vector::zeros(),
-            prior_p: Matrix::zeros(),
+            prior_p: Self::initial_covariance(&params),
             measurement: Measurement::default(),
             smoother: Smoother::default(),
             discrete: None,
         })
+    }
+
+    /// The covariance at the start: the car at rest in its equilibrium (0), the biases
+    /// unknown (`sigma_bias_*`).
+    pub fn initial_covariance(params: &EstimatorParams) -> Matrix {
+        let mut p = Matrix::zeros();
+        let n = &params.noise;
+        p[(BIAS_ZS_DDOT, BIAS_ZS_DDOT)] = n.sigma_bias_acc.powi(2);
+        p[(BIAS_ZU_DDOT, BIAS_ZU_DDOT)] = n.sigma_bias_acc.powi(2);
+        p[(BIAS_DEFLECTION, BIAS_DEFLECTION)] = n.sigma_bias_deflection.powi(2);
+        p
     }
 
     pub fn params(&self) -> &EstimatorParams {

@@ -4,7 +4,9 @@ use nalgebra::{SMatrix, SVector};
 
 use super::params::EstimatorParams;
 use super::shaping::Shaping;
-use super::state::{FB, FW, ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT};
+use super::state::{
+    BIAS_DEFLECTION, BIAS_ZS_DDOT, BIAS_ZU_DDOT, FB, FW, ZR, ZR_DOT, ZS, ZS_DOT, ZU, ZU_DOT,
+};
 use super::{M, MeasMatrix, N};
 
 /// The continuous model's matrices. `G w` has three white inputs: the road's and the two
@@ -66,12 +68,15 @@ impl Continuous {
         qc[(FW, FW)] = force_intensity;
         qc[(ZR_DOT, ZR_DOT)] = shaping.c * shaping.c;
 
-        // y = [zs'', zu'', zs - zu]: the acceleration rows of A and B, and the deflection.
+        // y = [zs'', zu'', zs - zu] + biases: the acceleration rows of A and B, the deflection.
         let mut c = MeasMatrix::zeros();
         c.set_row(0, &a.row(ZS_DOT));
         c.set_row(1, &a.row(ZU_DOT));
         c[(2, ZS)] = 1.0;
         c[(2, ZU)] = -1.0;
+        c[(0, BIAS_ZS_DDOT)] = 1.0;
+        c[(1, BIAS_ZU_DDOT)] = 1.0;
+        c[(2, BIAS_DEFLECTION)] = 1.0;
         let d = SVector::<f64, M>::new(b[ZS_DOT], b[ZU_DOT], 0.0);
         Self { a, b, qc, c, d }
     }

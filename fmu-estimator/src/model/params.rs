@@ -104,6 +104,10 @@ pub struct Noise {
     pub sigma_force: f64,
     /// Their correlation time, s (> 0).
     pub tau_force: f64,
+    /// Standard deviation of each accelerometer's (constant) bias before the run, m/s^2.
+    pub sigma_bias_acc: f64,
+    /// Standard deviation of the ride-height sensor's bias before the run, m.
+    pub sigma_bias_deflection: f64,
 }
 
 impl Noise {
@@ -116,6 +120,8 @@ impl Noise {
         sigma_susp_deflection: 2e-4,
         sigma_force: 50.0,
         tau_force: 0.05,
+        sigma_bias_acc: 0.0,
+        sigma_bias_deflection: 2e-3,
     };
 }
 
@@ -164,6 +170,8 @@ impl EstimatorParams {
             ("bs", v.bs),
             ("bt", v.bt),
             ("sigma_force", n.sigma_force),
+            ("sigma_bias_acc", n.sigma_bias_acc),
+            ("sigma_bias_deflection", n.sigma_bias_deflection),
             ("smoother_lag", self.smoother_lag),
         ];
         for (name, value) in non_negative {
