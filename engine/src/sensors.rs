@@ -107,10 +107,7 @@ fn check_signal(signal: &SignalSpec, default_rate: Option<f64>) -> Result<(), Se
         signal: signal.name.clone(),
         message,
     };
-    for (key, value) in [
-        ("sigma", signal.sigma),
-        ("resolution", signal.resolution),
-    ] {
+    for (key, value) in [("sigma", signal.sigma), ("resolution", signal.resolution)] {
         if !(value.is_finite() && value >= 0.0) {
             return Err(bad(format!("{key} must be finite and >= 0, not {value}")));
         }
@@ -126,7 +123,9 @@ fn check_signal(signal: &SignalSpec, default_rate: Option<f64>) -> Result<(), Se
     if let Some([low, high]) = signal.range
         && !(low.is_finite() && high.is_finite() && low < high)
     {
-        return Err(bad(format!("the range must be [min, max] with min < max, not [{low}, {high}]")));
+        return Err(bad(format!(
+            "the range must be [min, max] with min < max, not [{low}, {high}]"
+        )));
     }
     Ok(())
 }

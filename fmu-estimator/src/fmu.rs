@@ -150,7 +150,9 @@ const NOISE: &[V] = &[
         "sigma_zs_ddot",
         "Noise of one body-acceleration sample (standard deviation), > 0",
         Kind::Real(
-            Real::unit("m/s2").start(DEFAULT.noise.sigma_zs_ddot).min(0.0),
+            Real::unit("m/s2")
+                .start(DEFAULT.noise.sigma_zs_ddot)
+                .min(0.0),
             field!(params.noise.sigma_zs_ddot),
         ),
     ),
@@ -158,7 +160,9 @@ const NOISE: &[V] = &[
         "sigma_zu_ddot",
         "Noise of one wheel-acceleration sample (standard deviation), > 0",
         Kind::Real(
-            Real::unit("m/s2").start(DEFAULT.noise.sigma_zu_ddot).min(0.0),
+            Real::unit("m/s2")
+                .start(DEFAULT.noise.sigma_zu_ddot)
+                .min(0.0),
             field!(params.noise.sigma_zu_ddot),
         ),
     ),
@@ -192,7 +196,9 @@ const NOISE: &[V] = &[
         "sigma_bias_acc",
         "Standard deviation of each accelerometer's bias before the run (estimated as a state)",
         Kind::Real(
-            Real::unit("m/s2").start(DEFAULT.noise.sigma_bias_acc).min(0.0),
+            Real::unit("m/s2")
+                .start(DEFAULT.noise.sigma_bias_acc)
+                .min(0.0),
             field!(params.noise.sigma_bias_acc),
         ),
     ),
@@ -319,13 +325,19 @@ const OUTPUTS: &[V] = &[
         "zr_smoothed_sigma",
         "Standard deviation of zr_smoothed",
         MEASURED,
-        Kind::Real(Real::unit("m"), Access::read(|e| e.with(|o| o.smoothed_sigma))),
+        Kind::Real(
+            Real::unit("m"),
+            Access::read(|e| e.with(|o| o.smoothed_sigma)),
+        ),
     ),
     V::output(
         "zr_smoothed_time",
         "The time zr_smoothed is for: now - smoother_lag (the start time until then)",
         MEASURED,
-        Kind::Real(Real::unit("s"), Access::read(|e| e.with(|o| o.smoothed_time))),
+        Kind::Real(
+            Real::unit("s"),
+            Access::read(|e| e.with(|o| o.smoothed_time)),
+        ),
     ),
     V::output(
         "nis",
@@ -386,10 +398,7 @@ impl RoadEstimator {
                 if let Some(estimate) = running.estimate.get() {
                     return Ok(read(estimate));
                 }
-                let estimate = running
-                    .estimator
-                    .estimate()
-                    .map_err(ModelError::invalid)?;
+                let estimate = running.estimator.estimate().map_err(ModelError::invalid)?;
                 Ok(read(running.estimate.get_or_init(|| estimate)))
             }
             None => Ok(read(&self.before_start()?)),
@@ -447,8 +456,7 @@ impl Model for RoadEstimator {
     }
 
     fn initialize(&mut self, start_time: f64, log: &Log) -> ModelResult<()> {
-        let mut estimator =
-            Estimator::new(self.params, start_time).map_err(ModelError::invalid)?;
+        let mut estimator = Estimator::new(self.params, start_time).map_err(ModelError::invalid)?;
         estimator
             .set_measurement(self.inputs)
             .map_err(ModelError::invalid)?;
@@ -473,10 +481,7 @@ impl Model for RoadEstimator {
             .as_mut()
             .ok_or_else(|| ModelError::invalid("the estimator is not initialised"))?;
         // On an error the estimator is left as it was.
-        running
-            .estimator
-            .step(step)
-            .map_err(ModelError::invalid)?;
+        running.estimator.step(step).map_err(ModelError::invalid)?;
         running.estimate.take();
         Ok(())
     }

@@ -21,7 +21,9 @@ const CLASSES: [RoadClass; 5] = [
 
 #[test]
 fn band_error_per_class_and_speed() {
-    println!("| class | speed (m/s) | road, band RMS (mm) | zr_hat error (mm) | zr_smoothed error (mm) | error / road | airborne (s) |");
+    println!(
+        "| class | speed (m/s) | road, band RMS (mm) | zr_hat error (mm) | zr_smoothed error (mm) | error / road | airborne (s) |"
+    );
     println!("|---|---|---|---|---|---|---|");
     for class in CLASSES {
         for speed in [10.0, 20.0, 30.0] {
@@ -50,7 +52,11 @@ fn band_error_per_class_and_speed() {
             // bias: the estimate explains most of the road. On class A the accelerometers'
             // biases (0.02 and 0.05 m/s^2) are of the road's size: see the next test.
             if class != RoadClass::A {
-                assert!(ratio < 0.8, "class {} at {speed} m/s: {ratio}", class.letter());
+                assert!(
+                    ratio < 0.8,
+                    "class {} at {speed} m/s: {ratio}",
+                    class.letter()
+                );
             }
             if class != RoadClass::A {
                 assert!(e.smoothed < e.road, "smoothed, class {}", class.letter());

@@ -117,10 +117,15 @@ fn nees_of_the_state_and_of_the_smoothed_road_are_within_chi_square_bounds() {
     // Every state random (the accelerometer biases too), so P is invertible.
     let mut params = EstimatorParams::default();
     params.noise.sigma_bias_acc = 0.05;
-    let all: Vec<Run> = (0..runs).map(|s| run(params, 1000 + s, steps, every)).collect();
+    let all: Vec<Run> = (0..runs)
+        .map(|s| run(params, 1000 + s, steps, every))
+        .collect();
     let points = all[0].nees.len();
     let dof = (N * runs as usize) as f64;
-    let (low, high) = (chi2_quantile(dof, -2.576) / runs as f64, chi2_quantile(dof, 2.576) / runs as f64);
+    let (low, high) = (
+        chi2_quantile(dof, -2.576) / runs as f64,
+        chi2_quantile(dof, 2.576) / runs as f64,
+    );
     let mut outside = 0;
     for i in 0..points {
         let mean: f64 = all.iter().map(|r| r.nees[i]).sum::<f64>() / runs as f64;
@@ -134,11 +139,18 @@ fn nees_of_the_state_and_of_the_smoothed_road_are_within_chi_square_bounds() {
     assert!(outside <= 1, "{outside} of {points} points outside");
     // The smoothed road: its normalized error squared, chi-square with 1 degree of freedom
     // per sample, averaged over every run and point (dof = the count).
-    let smoothed: Vec<f64> = all.iter().flat_map(|r| r.smoothed.iter().copied()).collect();
+    let smoothed: Vec<f64> = all
+        .iter()
+        .flat_map(|r| r.smoothed.iter().copied())
+        .collect();
     let count = smoothed.len() as f64;
     let mean = smoothed.iter().sum::<f64>() / count;
-    let (low, high) = (chi2_quantile(count, -2.576) / count, chi2_quantile(count, 2.576) / count);
-    println!("smoothed road: mean normalized error squared {mean:.3} over {count} samples (99 % bounds {low:.3}..{high:.3})");
+    let (low, high) = (
+        chi2_quantile(count, -2.576) / count,
+        chi2_quantile(count, 2.576) / count,
+    );
+    println!(
+        "smoothed road: mean normalized error squared {mean:.3} over {count} samples (99 % bounds {low:.3}..{high:.3})"
+    );
     assert!(mean > low && mean < high, "{mean}");
 }
-

@@ -27,7 +27,12 @@ fn ad_and_bd_step_as_the_linear_plant_does() {
         plant.step(h).unwrap();
         x = d.ad * x + d.bd * force;
         let o = plant.outputs();
-        for (ours, theirs) in [(x[0], o.zs), (x[1], o.zs_dot), (x[2], o.zu), (x[3], o.zu_dot)] {
+        for (ours, theirs) in [
+            (x[0], o.zs),
+            (x[1], o.zs_dot),
+            (x[2], o.zu),
+            (x[3], o.zu_dot),
+        ] {
             worst = worst.max((ours - theirs).abs() / theirs.abs().max(1e-3));
         }
     }

@@ -1,6 +1,6 @@
 //! Vehicle parameters off by +-20 %: the estimator is told a car that differs from the plant in
 //! one parameter at a time (class C, 20 m/s, nonlinear plant, the car's sensors). The estimate
-//! must degrade gracefully: at most twice the error with the right car, and still well below
+//! must degrade gracefully: at most twice the error with the right car, and below
 //! 80 % of the road's own band RMS (the bound of the accuracy test).
 
 #![allow(clippy::unwrap_used)]

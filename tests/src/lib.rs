@@ -11,6 +11,7 @@ use std::sync::OnceLock;
 pub struct Fmus {
     pub plant: Option<PathBuf>,
     pub controller: PathBuf,
+    pub estimator: PathBuf,
 }
 
 /// Builds (release) and packages every FMU once per test process, into a folder of this process,
@@ -43,6 +44,7 @@ fn package() -> Result<Fmus> {
         plant: find("QuarterCar"),
         controller: find("SuspensionController")
             .context("SuspensionController.fmu was not packaged")?,
+        estimator: find("RoadEstimator").context("RoadEstimator.fmu was not packaged")?,
     })
 }
 

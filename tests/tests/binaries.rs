@@ -106,6 +106,7 @@ fn packaged() -> Vec<(&'static Path, &'static str)> {
     vec![
         (fmus.plant.as_deref().unwrap(), "QuarterCar"),
         (fmus.controller.as_path(), "SuspensionController"),
+        (fmus.estimator.as_path(), "RoadEstimator"),
     ]
 }
 

@@ -28,6 +28,7 @@ fn each_archive_has_the_standard_layout_and_documents_every_variable() {
     for (fmu, id) in [
         (fmus.plant.as_ref().unwrap(), "QuarterCar"),
         (&fmus.controller, "SuspensionController"),
+        (&fmus.estimator, "RoadEstimator"),
     ] {
         let names = entries(fmu);
         for expected in [

@@ -9,7 +9,7 @@ fn packaged() -> Vec<PathBuf> {
     fmus.plant
         .iter()
         .cloned()
-        .chain([fmus.controller.clone()])
+        .chain([fmus.controller.clone(), fmus.estimator.clone()])
         .collect()
 }
 

@@ -196,9 +196,7 @@ impl Estimator {
         let (x, p) = (&self.prior_x, &self.prior_p);
         let innovation = self.measurement.y() - c * x - d * self.measurement.force;
         let s = c * p * c.transpose() + r;
-        let s_inv = Cholesky::new(s)
-            .ok_or(EstimatorError::Singular)?
-            .inverse();
+        let s_inv = Cholesky::new(s).ok_or(EstimatorError::Singular)?.inverse();
         let k = p * c.transpose() * s_inv;
         let i_kc = Matrix::identity() - k * c;
         let p_post = i_kc * p * i_kc.transpose() + k * r * k.transpose();
@@ -325,9 +323,16 @@ impl TryFrom<Saved> for Estimator {
     fn try_from(s: Saved) -> Result<Self, EstimatorError> {
         let mut estimator = Estimator::new(s.params, s.time)?;
         estimator.set_measurement(s.measurement)?;
-        let finite = s.prior_x.iter().chain(s.prior_p.iter().flatten()).all(|v| v.is_finite());
+        let finite = s
+            .prior_x
+            .iter()
+            .chain(s.prior_p.iter().flatten())
+            .all(|v| v.is_finite());
         let entries_finite = s.smoother.entries.iter().all(|e| {
-            e.time.is_finite() && e.zr.is_finite() && e.var.is_finite() && e.cov.iter().all(|v| v.is_finite())
+            e.time.is_finite()
+                && e.zr.is_finite()
+                && e.var.is_finite()
+                && e.cov.iter().all(|v| v.is_finite())
         });
         if !finite || !entries_finite {
             return Err(EstimatorError::State("a value is not finite".into()));
@@ -335,7 +340,9 @@ impl TryFrom<Saved> for Estimator {
         if s.smoother.entries.len() > MAX_LAG_STEPS
             || s.smoother.lag_steps.is_some_and(|l| l > MAX_LAG_STEPS)
         {
-            return Err(EstimatorError::State("the smoother holds too many samples".into()));
+            return Err(EstimatorError::State(
+                "the smoother holds too many samples".into(),
+            ));
         }
         estimator.prior_x = Vector::from(s.prior_x);
         estimator.prior_p = Matrix::from(s.prior_p);

@@ -16,7 +16,10 @@ impl Biquad {
     fn butterworth(f: f64, h: f64, high_pass: bool) -> Self {
         let k = (PI * f * h).tan();
         let norm = 1.0 / (1.0 + SQRT_2 * k + k * k);
-        let a = [2.0 * (k * k - 1.0) * norm, (1.0 - SQRT_2 * k + k * k) * norm];
+        let a = [
+            2.0 * (k * k - 1.0) * norm,
+            (1.0 - SQRT_2 * k + k * k) * norm,
+        ];
         let b = if high_pass {
             [norm, -2.0 * norm, norm]
         } else {

@@ -30,7 +30,13 @@ pub fn car_sensors(seed: u64) -> SensorsSpec {
         seed,
         rate: None,
         signals: vec![
-            signal("zs_ddot", 0.048, std::env::var("NOBIAS").map_or(0.02, |_| 0.0), 0.0096, [-19.6, 19.6]),
+            signal(
+                "zs_ddot",
+                0.048,
+                std::env::var("NOBIAS").map_or(0.02, |_| 0.0),
+                0.0096,
+                [-19.6, 19.6],
+            ),
             signal("zu_ddot", 0.048, 0.05, 0.0383, [-78.5, 78.5]),
             signal("susp_deflection", 2e-4, 5e-4, 2e-4, [-0.1, 0.1]),
         ],
