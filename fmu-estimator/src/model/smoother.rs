@@ -1,8 +1,8 @@
 //! The fixed-lag smoother of the road height: zr at t_k given every measurement up to t_k+L.
 //!
-//! With the filter's prior error `e_j = x_j - x̂_j|j-1` and innovation `ν_j = y_j - C x̂_j|j-1
-//! - D F_j` (covariance `S_j`), each new innovation refines an earlier state (Anderson & Moore,
-//! *Optimal Filtering*, 1979, ch. 7):
+//! With the filter's prior error `e_j = x_j - x̂_j|j-1` and innovation
+//! `ν_j = y_j - C x̂_j|j-1 - D F_j` (covariance `S_j`), each new innovation refines an earlier
+//! state (Anderson & Moore, *Optimal Filtering*, 1979, ch. 7):
 //!
 //! ```text
 //! x̂_k|j = x̂_k|j-1 + cov(x_k, e_j) Cᵀ S_j⁻¹ ν_j,      P_k|j = P_k|j-1 - cov(x_k, e_j) Cᵀ S_j⁻¹ C cov(x_k, e_j)ᵀ
