@@ -71,16 +71,27 @@ fn fmpy_drives_the_estimator_as_the_library_runs() {
 #[test]
 fn fmpy_simulate_runs_the_estimator() {
     let fmu = fmus().estimator.to_string_lossy().into_owned();
-    let out = cross_tool_tests::run(
-        std::process::Command::new(cross_tool_tests::venv_tool("fmpy").unwrap()).args([
-            "simulate",
-            &fmu,
-            "--stop-time",
-            "0.5",
-            "--output-interval",
-            "0.001",
-        ]),
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("estimator.csv");
+    cross_tool_tests::run(
+        std::process::Command::new(cross_tool_tests::venv_tool("fmpy").unwrap())
+            .args([
+                "simulate",
+                &fmu,
+                "--stop-time",
+                "0.5",
+                "--output-interval",
+                "0.001",
+            ])
+            .arg("--output-file")
+            .arg(&csv),
     )
     .unwrap();
-    assert!(out.contains("zr_hat"), "{out}");
+    let (header, rows) = cross_tool_tests::read_csv(&csv).unwrap();
+    assert!(header.iter().any(|h| h == "zr_hat"), "{header:?}");
+    // 0 to 0.5 s every 1 ms; with no measurement the estimate stays at rest.
+    assert_eq!(rows.len(), 501);
+    let last = rows.last().unwrap();
+    assert!((last[0] - 0.5).abs() < 1e-12);
+    assert_eq!(last[1], 0.0, "zr_hat");
 }
