@@ -23,6 +23,7 @@ impl Registry {
             .with("road", kinds::road::read)
             .with("table", kinds::table::read)
             .with("dcp", kinds::dcp::read)
+            .with("sensors", kinds::sensors::read)
     }
 
     /// Adds (or replaces) a kind, for applications with participants of their own.

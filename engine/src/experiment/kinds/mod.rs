@@ -5,4 +5,5 @@
 pub mod dcp;
 pub mod fmu;
 pub mod road;
+pub mod sensors;
 pub mod table;
