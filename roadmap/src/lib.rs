@@ -18,6 +18,7 @@
 pub mod align;
 pub mod client;
 pub mod error;
+pub mod evaluate;
 pub mod fuse;
 pub mod json;
 pub mod limits;
