@@ -68,13 +68,19 @@ impl Truth {
     /// Both errors over [from, to] m, the shift searched within +-window m.
     pub fn errors(&self, profile: &Profile, range: (f64, f64), window: f64) -> Option<Errors> {
         let (absolute, cells) = self.rms(profile, range, 0.0)?;
+        // Coarse steps of 5 samples, then every sample around the best: the error is smooth in
+        // the shift at the scale of a few centimetres.
         let steps = (window / self.step).round() as i64;
-        let (shift, shape) = (-steps..=steps)
-            .filter_map(|k| {
-                let shift = k as f64 * self.step;
-                self.rms(profile, range, shift).map(|(e, _)| (shift, e))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let at = |k: i64| {
+            let shift = k as f64 * self.step;
+            self.rms(profile, range, shift).map(|(e, _)| (k, e))
+        };
+        let best = |ks: &mut dyn Iterator<Item = i64>| {
+            ks.filter_map(at).min_by(|a, b| a.1.total_cmp(&b.1))
+        };
+        let (coarse, _) = best(&mut (-steps..=steps).step_by(5))?;
+        let (k, shape) = best(&mut (coarse - 5..=coarse + 5))?;
+        let shift = k as f64 * self.step;
         Some(Errors {
             absolute,
             shape,

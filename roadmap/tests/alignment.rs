@@ -33,7 +33,9 @@ fn known_offsets_of_0_to_5_m_are_recovered_within_one_cell() {
         0.0, 0.5, 1.0, 1.37, 2.0, 2.5, 3.0, 3.14, 4.0, 4.5, 5.0, -1.0, -2.72, -4.0, -5.0,
     ];
     for (i, &gnss) in offsets.iter().enumerate() {
-        let receipt = store.upload("c", &pass(&truth, gnss, 10 + i as u64)).unwrap();
+        let receipt = store
+            .upload("c", &pass(&truth, gnss, 10 + i as u64))
+            .unwrap();
         assert_eq!(receipt.status, PassStatus::Aligned, "{gnss} m: {receipt:?}");
         let found = receipt.offset.unwrap();
         assert!(
@@ -64,7 +66,14 @@ fn a_pass_that_does_not_correlate_is_stored_but_not_fused() {
     assert_eq!(receipt.status, PassStatus::Weak, "{receipt:?}");
     assert!(receipt.confidence.unwrap() < 0.5);
     assert_eq!(receipt.cells_fused, 0);
-    assert!(receipt.reason.as_deref().unwrap().contains("below the threshold"), "{receipt:?}");
+    assert!(
+        receipt
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("below the threshold"),
+        "{receipt:?}"
+    );
     // The map is unchanged, bit for bit, and the pass is kept with its verdict.
     assert_eq!(store.profile("c", None).unwrap(), before);
     let listed = store.passes("c").unwrap();

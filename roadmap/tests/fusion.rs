@@ -28,7 +28,11 @@ fn bound(m: usize) -> f64 {
 
 /// Fuses `passes` noisy measurements into each of CELLS cells; returns the mean of e^2 / v and
 /// the largest relative difference between the cell's variance and 1 / sum(1/s_i^2).
-fn fuse_cells(passes: usize, sigmas: &dyn Fn(&mut ChaCha8Rng) -> f64, seed: u64) -> (f64, f64, f64) {
+fn fuse_cells(
+    passes: usize,
+    sigmas: &dyn Fn(&mut ChaCha8Rng) -> f64,
+    seed: u64,
+) -> (f64, f64, f64) {
     let mut random = ChaCha8Rng::seed_from_u64(seed);
     let mut normalised = 0.0;
     let mut squared = 0.0;
@@ -51,7 +55,11 @@ fn fuse_cells(passes: usize, sigmas: &dyn Fn(&mut ChaCha8Rng) -> f64, seed: u64)
         normalised += error * error / cell.variance;
         squared += error * error;
     }
-    (normalised / CELLS as f64, (squared / CELLS as f64).sqrt(), worst)
+    (
+        normalised / CELLS as f64,
+        (squared / CELLS as f64).sqrt(),
+        worst,
+    )
 }
 
 #[test]
@@ -60,11 +68,17 @@ fn error_falls_like_one_over_sqrt_passes_with_equal_sigmas() {
     let mut rms = Vec::new();
     for (i, &n) in [1usize, 2, 4, 8, 16, 32, 64].iter().enumerate() {
         let (ratio, error, worst) = fuse_cells(n, &|_| sigma, 100 + i as u64);
-        assert!((ratio - 1.0).abs() < bound(CELLS), "N = {n}: mean e^2/v = {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < bound(CELLS),
+            "N = {n}: mean e^2/v = {ratio}"
+        );
         assert!(worst < 1e-12, "N = {n}: variance off by {worst} (relative)");
         // The RMS error against sigma / sqrt(N): its square is the chi-square mean above.
         let expected = sigma / (n as f64).sqrt();
-        assert!((error / expected - 1.0).abs() < bound(CELLS) / 2.0 + 1e-3, "N = {n}: RMS {error} m, expected {expected} m");
+        assert!(
+            (error / expected - 1.0).abs() < bound(CELLS) / 2.0 + 1e-3,
+            "N = {n}: RMS {error} m, expected {expected} m"
+        );
         rms.push(((n as f64).ln(), error.ln()));
     }
     // Least-squares slope of log RMS against log N: -1/2.
@@ -81,7 +95,10 @@ fn unequal_sigmas_are_weighted_by_inverse_variance() {
     // Passes of 2 to 10 mm: the fused variance is 1 / sum(1/s^2), and the error has it.
     for (i, &n) in [1usize, 3, 10, 30].iter().enumerate() {
         let (ratio, _, worst) = fuse_cells(n, &|r| r.random_range(0.002..0.010), 200 + i as u64);
-        assert!((ratio - 1.0).abs() < bound(CELLS), "N = {n}: mean e^2/v = {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < bound(CELLS),
+            "N = {n}: mean e^2/v = {ratio}"
+        );
         assert!(worst < 1e-12, "N = {n}: variance off by {worst} (relative)");
     }
 }
