@@ -32,6 +32,8 @@ enum Command {
     Design(cli::design::Args),
     /// Write an experiment as an SSP 1.0 archive (SSD, FMUs, SSV start values, road inputs).
     ExportSsp(cli::export_ssp::Args),
+    /// The road map and the V2I service: import, export, show, serve, demo.
+    Map(cli::map::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -70,6 +72,7 @@ fn main() -> std::process::ExitCode {
         Command::Thesis(args) => cli::thesis::run(args),
         Command::Design(args) => cli::design::run(args),
         Command::ExportSsp(args) => cli::export_ssp::run(args),
+        Command::Map(args) => cli::map::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),

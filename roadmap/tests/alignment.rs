@@ -30,7 +30,7 @@ fn known_offsets_of_0_to_5_m_are_recovered_within_one_cell() {
     let first = store.upload("c", &pass(&truth, 0.0, 1)).unwrap();
     assert_eq!(first.status, PassStatus::Reference);
     let offsets = [
-        0.0, 0.5, 1.0, 1.37, 2.0, 2.5, 3.0, 3.14, 4.0, 4.5, 5.0, -1.0, -2.72, -4.0, -5.0,
+        0.0, 0.5, 1.0, 1.37, 2.0, 2.5, 3.0, 3.21, 4.0, 4.5, 5.0, -1.0, -2.63, -4.0, -5.0,
     ];
     for (i, &gnss) in offsets.iter().enumerate() {
         let receipt = store

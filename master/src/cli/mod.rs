@@ -6,6 +6,7 @@ pub mod exit;
 pub mod export_ssp;
 pub mod info;
 pub mod interrupt;
+pub mod map;
 pub mod run;
 pub mod simulate;
 pub mod thesis;
