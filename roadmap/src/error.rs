@@ -19,6 +19,12 @@ pub enum MapError {
     /// SQLite failed.
     #[error("SQLite: {0}")]
     Sqlite(#[from] rusqlite::Error),
+    /// The server could not listen.
+    #[error("cannot serve on {address}: {source}")]
+    Listen {
+        address: String,
+        source: std::io::Error,
+    },
     /// A stored blob that does not decode (a damaged file).
     #[error("damaged map: {0}")]
     Damaged(String),

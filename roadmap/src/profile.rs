@@ -25,24 +25,3 @@ pub struct Profile {
     /// Passes in each cell.
     pub counts: Vec<u32>,
 }
-
-impl Profile {
-    /// The fused height at `x` m by linear interpolation between neighbouring cells, if `x` lies
-    /// between two cells one cell apart.
-    pub fn height_at(&self, x: f64) -> Option<f64> {
-        let i = self.positions.partition_point(|&p| p <= x);
-        if i == 0 || i >= self.positions.len() {
-            return if self.positions.last() == Some(&x) {
-                self.heights.last().copied()
-            } else {
-                None
-            };
-        }
-        let (x0, x1) = (self.positions[i - 1], self.positions[i]);
-        if x1 - x0 > 1.5 * self.cell_size {
-            return None;
-        }
-        let t = (x - x0) / (x1 - x0);
-        Some(self.heights[i - 1] + t * (self.heights[i] - self.heights[i - 1]))
-    }
-}

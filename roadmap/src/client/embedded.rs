@@ -35,6 +35,6 @@ impl MapClient for EmbeddedClient {
     }
 
     fn describe(&self) -> String {
-        format!("{:?}", self.store)
+        format!("the file {}", self.store.path())
     }
 }

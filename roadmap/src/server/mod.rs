@@ -101,7 +101,10 @@ impl RunningServer {
     /// Opens the map at `path` and serves it on `bind` (port 0: any free one).
     pub fn start(path: &Path, bind: SocketAddr, options: &Options) -> Result<Self, MapError> {
         let state = ServerState::open(path, options)?;
-        let io = |e: std::io::Error| MapError::Invalid(format!("cannot serve on {bind}: {e}"));
+        let io = |source| MapError::Listen {
+            address: bind.to_string(),
+            source,
+        };
         let listener = std::net::TcpListener::bind(bind).map_err(io)?;
         listener.set_nonblocking(true).map_err(io)?;
         let address = listener.local_addr().map_err(io)?;

@@ -104,6 +104,11 @@ impl Store {
         })
     }
 
+    /// The file's path (empty for an in-memory database).
+    pub fn path(&self) -> &str {
+        self.connection.path().unwrap_or("")
+    }
+
     /// The cell size of this map, m.
     pub fn cell_size(&self) -> f64 {
         self.grid.cell_size

@@ -52,9 +52,9 @@ pub struct Args {
     pub spacing: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Stretch of the figure, m.
-    #[arg(long, num_args = 2, value_names = ["FROM", "TO"], default_values_t = [500.0, 530.0])]
-    pub plot: Vec<f64>,
+    /// Stretch of the figure, m (default: 30 m from the middle of the road).
+    #[arg(long, num_args = 2, value_names = ["FROM", "TO"])]
+    pub plot: Option<Vec<f64>>,
 }
 
 /// Runs `qcar map demo`.
@@ -218,9 +218,11 @@ fn write_outputs(
     let truth_path = dir.join("truth.csv");
     std::fs::write(&truth_path, truth_csv)
         .with_context(|| format!("writing {}", truth_path.display()))?;
-    let plot = match args.plot.as_slice() {
-        [from, to] if from < to => (*from, *to),
-        _ => bail!("--plot takes FROM < TO, in m"),
+    let middle = (args.length / 2.0).round();
+    let plot = match args.plot.as_deref() {
+        None => (middle, (middle + 30.0).min(args.length)),
+        Some([from, to]) if from < to => (*from, *to),
+        Some(_) => bail!("--plot takes FROM < TO, in m"),
     };
     let stretch = client.profile(&args.road, Some(plot))?;
     let title = format!(
