@@ -304,7 +304,22 @@ fn every_bad_input_is_answered_with_a_4xx_naming_the_problem() {
             400,
             "missing field `time`",
         ),
-        ("not json".to_owned(), 400, "expected ident"),
+        (
+            "not json".to_owned(),
+            400,
+            "the body must be one JSON object",
+        ),
+        (
+            "{not json".to_owned(),
+            400,
+            "key must be a string at line 1 column 2",
+        ),
+        (
+            r#"["car-1", 0, 1, [0, 1], [0, 0], [1, 1]]"#.to_owned(),
+            400,
+            "the body must be one JSON object",
+        ),
+        (String::new(), 400, "the body is empty"),
         (
             format!("{good} {good}"),
             400,

@@ -71,8 +71,8 @@ pub async fn upload(
             )
         }
     })?;
-    let pass: Pass =
-        json::parse(&body).map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, e.to_string()))?;
+    let pass: Pass = json::parse_object(&body)
+        .map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, e.to_string()))?;
     let started = Instant::now();
     let receipt = with_store(&state, writer, move |store| store.upload(&road, &pass)).await?;
     state

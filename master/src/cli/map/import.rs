@@ -64,7 +64,8 @@ fn read(file: &std::path::Path, args: &Args) -> Result<Pass> {
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
     {
         let bytes = std::fs::read(file).with_context(|| format!("reading {}", file.display()))?;
-        return roadmap::json::parse(&bytes).with_context(|| format!("reading {}", file.display()));
+        return roadmap::json::parse_object(&bytes)
+            .with_context(|| format!("reading {}", file.display()));
     }
     let mut columns = csv::read_columns(file, &["position_m", "height_m", "sigma_m"])?.into_iter();
     let mut next = || columns.next().unwrap_or_default();
