@@ -1,5 +1,5 @@
 //! What an upload costs: a 1 km pass (50 001 samples at 2 cm, 20 001 cells) aligned within
-//! +-10 m (401 shifts) and fused into a map file of 10 passes, and the alignment alone.
+//! +-12 m (481 shifts) and fused into a map file of 10 passes, and the alignment alone.
 //! `cargo bench -p roadmap --bench upload`; figures in BENCHMARKS.md.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
     };
     let map = grid.resample(&passes[0], 0.0);
     let own = grid.resample(&passes[1], 0.0);
-    group.bench_function("align 1 km pass, +-10 m window", |b| {
+    group.bench_function("align 1 km pass, +-12 m window", |b| {
         b.iter(|| align(&own, &map, 0.05, 0.0, &AlignConfig::default()))
     });
     group.finish();

@@ -17,8 +17,9 @@ use crate::resample::Samples;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AlignConfig {
     /// The shift is searched within +-window m of the map's datum (the mean shift of the passes
-    /// fused so far), m. 10 m covers GNSS errors of 1-5 m on both the map's first pass and the
-    /// new one.
+    /// fused so far), m. While the datum is the first pass's own frame, a pass 5 m back against
+    /// a first pass 5 m ahead lies 10 m from it: 12 m covers GNSS errors of 1-5 m on both with a
+    /// margin for the peak's neighbours.
     pub window: f64,
     /// Smallest peak correlation (Pearson r) for a pass to be fused.
     pub min_correlation: f64,
@@ -29,7 +30,7 @@ pub struct AlignConfig {
 impl Default for AlignConfig {
     fn default() -> Self {
         Self {
-            window: 10.0,
+            window: 12.0,
             min_correlation: 0.5,
             min_overlap: 20.0,
         }

@@ -54,6 +54,18 @@ fn known_offsets_of_0_to_5_m_are_recovered_within_one_cell() {
 }
 
 #[test]
+fn opposite_errors_of_5_m_on_the_first_and_the_next_pass_align() {
+    // The worst case of 1-5 m errors for the default window: the map's frame is 5 m ahead, the
+    // new pass 5 m back, 10 m apart.
+    let truth = common::iso_road(RoadClass::C, 11);
+    let (_dir, _path, mut store) = common::temp_map(&Options::default());
+    store.upload("c", &pass(&truth, 5.0, 1)).unwrap();
+    let receipt = store.upload("c", &pass(&truth, -5.0, 2)).unwrap();
+    assert_eq!(receipt.status, PassStatus::Aligned, "{receipt:?}");
+    assert!((receipt.offset.unwrap() - 10.0).abs() <= CELL, "{receipt:?}");
+}
+
+#[test]
 fn a_pass_that_does_not_correlate_is_stored_but_not_fused() {
     let truth = common::iso_road(RoadClass::C, 3);
     let other = common::iso_road(RoadClass::C, 99);
