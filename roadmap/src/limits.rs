@@ -13,6 +13,8 @@ pub struct Limits {
     /// before it for a GNSS error) and is at most 100 km long.
     pub min_position: f64,
     pub max_position: f64,
+    /// Longest stretch one pass may cover, m (20 km: the alignment's cost grows with it).
+    pub max_pass_length: f64,
     /// Largest |height| in m (10 m: far beyond any road, and keeps squares finite).
     pub max_height: f64,
     /// Sigmas lie in (0, max_sigma] m.
@@ -32,6 +34,7 @@ impl Default for Limits {
             max_samples: 400_000,
             min_position: -1_000.0,
             max_position: 100_000.0,
+            max_pass_length: 20_000.0,
             max_height: 10.0,
             max_sigma: 1.0,
             max_speed: 100.0,

@@ -178,6 +178,14 @@ impl Pass {
                 )
             },
         )?;
+        let (from, to) = self.span();
+        if to - from > limits.max_pass_length {
+            return invalid(format!(
+                "the pass covers {from} m to {to} m, {} m, more than the limit of {} m for one pass",
+                to - from,
+                limits.max_pass_length
+            ));
+        }
         for (i, pair) in self.positions.windows(2).enumerate() {
             if pair[1] <= pair[0] {
                 return invalid(format!(

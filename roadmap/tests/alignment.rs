@@ -62,7 +62,10 @@ fn opposite_errors_of_5_m_on_the_first_and_the_next_pass_align() {
     store.upload("c", &pass(&truth, 5.0, 1)).unwrap();
     let receipt = store.upload("c", &pass(&truth, -5.0, 2)).unwrap();
     assert_eq!(receipt.status, PassStatus::Aligned, "{receipt:?}");
-    assert!((receipt.offset.unwrap() - 10.0).abs() <= CELL, "{receipt:?}");
+    assert!(
+        (receipt.offset.unwrap() - 10.0).abs() <= CELL,
+        "{receipt:?}"
+    );
 }
 
 #[test]
