@@ -36,6 +36,8 @@ enum Command {
     ExportSsp(cli::export_ssp::Args),
     /// Serve an FMU as a DCP 1.0 slave over UDP (NRT and SRT), failing safe.
     DcpSlave(cli::dcp_slave::Args),
+    /// The road map and the V2I service: import, export, show, serve, demo.
+    Map(cli::map::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -77,6 +79,7 @@ fn main() -> std::process::ExitCode {
         Command::Design(args) => cli::design::run(args),
         Command::ExportSsp(args) => cli::export_ssp::run(args),
         Command::DcpSlave(args) => cli::dcp_slave::run(args),
+        Command::Map(args) => cli::map::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),

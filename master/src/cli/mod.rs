@@ -10,6 +10,7 @@ pub mod interrupt;
 pub mod numbers;
 pub mod output_folder;
 pub mod plot;
+pub mod map;
 pub mod run;
 pub mod simulate;
 pub mod thesis;
