@@ -69,17 +69,30 @@ pub enum MasterError {
     Value(#[from] value::ValueError),
 }
 
-/// Counts of the slave's output DAT, for reports.
+/// Counts of the slave's output DAT and of the requests, for reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct MasterStats {
     pub outputs_received: u64,
-    /// Output DAT whose sequence id did not follow the previous one.
+    /// Output DAT whose sequence id did not follow the previous one (a gap, a duplicate or
+    /// reordering).
     pub gaps: u64,
+    /// Sequence ids skipped by the newest output DAT applied: outputs never applied (lost, or
+    /// arrived after a newer one and then stale).
+    pub lost: u64,
     /// Output DAT older than the newest, or duplicates: not applied.
     pub stale: u64,
-    /// Output DAT of the wrong length or undecodable.
+    /// Output DAT of the wrong length or undecodable, and datagrams from the slave that are
+    /// no PDU at all.
     pub dropped: u64,
+    /// Requests sent again: after a timeout, or with the sequence id a NACK asked for.
     pub resends: u64,
+    /// NACK INVALID_SEQUENCE_ID naming another id than the next (a request of ours, an
+    /// INF_state, was lost): the request was sent again with that id.
+    pub resyncs: u64,
+    /// SRT points waited for with [`Session::await_point`].
+    pub points: u64,
+    /// Points whose output DAT had not arrived by their deadline (the last value held).
+    pub missed: u64,
 }
 
 /// A session with one slave.
@@ -93,6 +106,12 @@ pub struct Session {
     out_seq: Option<u16>,
     in_seq: u16,
     last_heartbeat: Instant,
+    /// The sequence id of the last heartbeat INF_state.
+    heartbeat_seq: Option<u16>,
+    run_origin: Option<Instant>,
+    /// When the newest output DAT was read.
+    out_read_at: Instant,
+    consecutive_missed: u32,
     stats: MasterStats,
 }
 
@@ -111,6 +130,10 @@ impl Session {
             out_seq: None,
             in_seq: 0,
             last_heartbeat: Instant::now(),
+            heartbeat_seq: None,
+            run_origin: None,
+            out_read_at: Instant::now(),
+            consecutive_missed: 0,
             stats: MasterStats::default(),
         }
     }
@@ -131,6 +154,11 @@ impl Session {
     /// The sequence id of the newest output DAT received.
     pub fn output_seq(&self) -> Option<u16> {
         self.out_seq
+    }
+
+    /// When the newest output DAT was read.
+    pub fn output_read_at(&self) -> Instant {
+        self.out_read_at
     }
 
     /// Register, configure every input and output, prepare and configure: the slave is then
@@ -239,6 +267,7 @@ impl Session {
             (State::Synchronized, State::Running),
         ] {
             let id = self.config.dcp_id;
+            self.run_origin = Some(Instant::now());
             self.request("STC_run", Some(to), |seq| Pdu::Run {
                 seq,
                 receiver: id,
@@ -286,15 +315,16 @@ impl Session {
     }
 
     /// Reads what arrives until the output DAT `seq` (or a newer one) is in, or `deadline`;
-    /// true when it is. Sends the heartbeat when due.
+    /// true when it is and was read by `deadline` (one read later, by a master that fell
+    /// behind, is late). Sends the heartbeat when due.
     pub fn receive_until(&mut self, seq: u16, deadline: Instant) -> Result<bool, MasterError> {
         self.heartbeat()?;
         loop {
             if self.has_output(seq) {
-                return Ok(true);
+                return Ok(self.out_read_at <= deadline);
             }
             if self.receive(deadline)?.is_none() {
-                return Ok(self.has_output(seq));
+                return Ok(false);
             }
             if matches!(self.state, State::ErrorHandling | State::ErrorResolved) {
                 return Err(MasterError::SlaveError {
@@ -303,6 +333,33 @@ impl Session {
                 });
             }
         }
+    }
+
+    /// When the STC_run that started the slave's clock was first sent: no later than the
+    /// slave's own origin (it starts the clock when the request arrives), so the output DAT of
+    /// point n + 1 never leaves the slave before `run_origin + n ticks + tick / 2`.
+    pub fn run_origin(&self) -> Option<Instant> {
+        self.run_origin
+    }
+
+    /// SRT: waits until `deadline` for the output DAT of point `seq` (or a newer one), reading
+    /// what is already queued once the deadline has passed; counts the point, and a miss when
+    /// it did not come (the last value stays).
+    pub fn await_point(&mut self, seq: u16, deadline: Instant) -> Result<bool, MasterError> {
+        let arrived = self.receive_until(seq, deadline)?;
+        self.stats.points += 1;
+        if arrived {
+            self.consecutive_missed = 0;
+        } else {
+            self.stats.missed += 1;
+            self.consecutive_missed += 1;
+        }
+        Ok(arrived)
+    }
+
+    /// Points missed in a row, up to the last one waited for.
+    pub fn consecutive_missed(&self) -> u32 {
+        self.consecutive_missed
     }
 
     fn has_output(&self, seq: u16) -> bool {
@@ -334,6 +391,7 @@ impl Session {
                 seq: self.next_seq,
                 receiver: self.config.dcp_id,
             };
+            self.heartbeat_seq = Some(self.next_seq);
             self.next_seq = self.next_seq.wrapping_add(1);
             self.socket.send_to(&pdu.encode(), self.config.slave)?;
         }
@@ -353,62 +411,88 @@ impl Session {
 
     /// Sends a request, resending it on a timeout, until it is acknowledged; then, with a
     /// `target`, waits until the slave is in that state.
+    ///
+    /// A NACK INVALID_SEQUENCE_ID expecting the next id means the slave took this id already
+    /// (an earlier copy, or a copy the network duplicated, whose answer was lost): it counts
+    /// as the ACK. One expecting another id means a request of ours never arrived (a lost
+    /// INF_state): the request goes again with the id the slave expects.
     fn request(
         &mut self,
         name: &str,
         target: Option<State>,
         pdu: impl Fn(u16) -> Pdu,
     ) -> Result<(), MasterError> {
-        let seq = self.next_seq;
-        let bytes = pdu(seq).encode();
-        let mut acknowledged = false;
-        for attempt in 0..ATTEMPTS {
-            if attempt > 0 {
+        let mut seq = self.next_seq;
+        let mut attempts = 0;
+        let mut resyncs = 0;
+        loop {
+            if attempts == ATTEMPTS {
+                return Err(self.timeout(name));
+            }
+            if attempts > 0 || resyncs > 0 {
                 self.stats.resends += 1;
             }
-            self.socket.send_to(&bytes, self.config.slave)?;
+            attempts += 1;
+            self.socket.send_to(&pdu(seq).encode(), self.config.slave)?;
             let deadline = Instant::now() + self.config.timeout;
-            while let Some(answer) = self.receive(deadline)? {
-                match answer {
-                    Pdu::Ack { resp_seq, .. } if resp_seq == seq => acknowledged = true,
-                    Pdu::Nack {
-                        resp_seq,
-                        exp_seq,
-                        error_code,
-                        ..
-                    } if resp_seq == seq => {
-                        let code = ErrorCode(error_code);
-                        // Taken before, only the answer was lost.
-                        let taken = code == ErrorCode::INVALID_SEQUENCE_ID
-                            && exp_seq == seq.wrapping_add(1)
-                            && attempt > 0;
-                        if !taken {
-                            self.next_seq = exp_seq;
-                            return Err(MasterError::Refused {
-                                request: name.to_owned(),
-                                code,
-                            });
-                        }
-                        acknowledged = true;
-                    }
-                    _ => {}
+            match self.answer(seq, deadline)? {
+                Answer::Taken => break,
+                Answer::Expecting(expected) if resyncs < ATTEMPTS => {
+                    self.stats.resyncs += 1;
+                    resyncs += 1;
+                    attempts = 0;
+                    seq = expected;
                 }
-                if acknowledged {
-                    break;
+                Answer::Expecting(_) => {
+                    self.next_seq = seq.wrapping_add(1);
+                    return Err(MasterError::Refused {
+                        request: name.to_owned(),
+                        code: ErrorCode::INVALID_SEQUENCE_ID,
+                    });
                 }
+                Answer::Refused(code, expected) => {
+                    self.next_seq = expected;
+                    return Err(MasterError::Refused {
+                        request: name.to_owned(),
+                        code,
+                    });
+                }
+                Answer::None => {}
             }
-            if acknowledged {
-                break;
-            }
-        }
-        if !acknowledged {
-            return Err(self.timeout(name));
         }
         self.next_seq = seq.wrapping_add(1);
         match target {
             Some(target) => self.await_state(name, target),
             None => Ok(()),
         }
+    }
+
+    /// Reads until the answer to the request `seq` comes, or `deadline`.
+    fn answer(&mut self, seq: u16, deadline: Instant) -> Result<Answer, MasterError> {
+        while let Some(answer) = self.receive(deadline)? {
+            match answer {
+                Pdu::Ack { resp_seq, .. } | Pdu::StateAck { resp_seq, .. } if resp_seq == seq => {
+                    return Ok(Answer::Taken);
+                }
+                Pdu::Nack {
+                    resp_seq,
+                    exp_seq,
+                    error_code,
+                    ..
+                } if resp_seq == seq => {
+                    let code = ErrorCode(error_code);
+                    return Ok(match code {
+                        ErrorCode::INVALID_SEQUENCE_ID if exp_seq == seq.wrapping_add(1) => {
+                            Answer::Taken
+                        }
+                        ErrorCode::INVALID_SEQUENCE_ID => Answer::Expecting(exp_seq),
+                        _ => Answer::Refused(code, exp_seq),
+                    });
+                }
+                _ => {}
+            }
+        }
+        Ok(Answer::None)
     }
 
     /// Waits for the NTF of `target`, asking with INF_state when it does not come.
@@ -429,12 +513,14 @@ impl Session {
                     break;
                 }
             }
-            let pdu = Pdu::InfState {
-                seq: self.next_seq,
-                receiver: self.config.dcp_id,
-            };
-            self.next_seq = self.next_seq.wrapping_add(1);
-            self.socket.send_to(&pdu.encode(), self.config.slave)?;
+            let id = self.config.dcp_id;
+            self.request(&format!("INF_state ({name})"), None, |seq| Pdu::InfState {
+                seq,
+                receiver: id,
+            })?;
+        }
+        if self.state == target {
+            return Ok(());
         }
         Err(self.timeout(&format!("{name} (waiting for {target})")))
     }
@@ -459,48 +545,74 @@ impl Session {
     /// Receives one datagram before `deadline` (None: none came), taking in the outputs and
     /// state changes it carries.
     fn receive(&mut self, deadline: Instant) -> Result<Option<Pdu>, MasterError> {
-        let mut buffer = [0u8; 2048];
         loop {
             let wait = deadline.saturating_duration_since(Instant::now());
             if wait.is_zero() {
                 return Ok(None);
             }
             self.socket.set_read_timeout(Some(wait))?;
-            let (n, from) = match self.socket.recv_from(&mut buffer) {
-                Ok(got) => got,
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::WouldBlock
-                            | std::io::ErrorKind::TimedOut
-                            | std::io::ErrorKind::ConnectionRefused
-                    ) =>
-                {
-                    continue;
-                }
-                Err(e) => return Err(e.into()),
-            };
-            if from.ip() != self.config.slave.ip() {
-                continue;
+            match self.read_one() {
+                Ok(Some(pdu)) => return Ok(Some(pdu)),
+                Ok(None) => {}
+                Err(e) => return Err(e),
             }
-            let Ok(pdu) = Pdu::decode(&buffer[..n]) else {
-                continue;
-            };
-            match &pdu {
-                Pdu::Data {
-                    seq,
-                    data_id: OUTPUTS,
-                    payload,
-                } => self.take_outputs(*seq, payload),
-                Pdu::StateChanged { state, .. } | Pdu::StateAck { state, .. } => {
-                    if let Some(state) = State::from_u8(*state) {
-                        self.state = state;
-                    }
-                }
-                _ => {}
-            }
-            return Ok(Some(pdu));
         }
+    }
+
+    /// Reads one datagram (None: none within the socket's timeout, or one to skip), taking in
+    /// the outputs and state changes it carries.
+    fn read_one(&mut self) -> Result<Option<Pdu>, MasterError> {
+        let mut buffer = [0u8; 2048];
+        let (n, from) = match self.socket.recv_from(&mut buffer) {
+            Ok(got) => got,
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock
+                        | std::io::ErrorKind::TimedOut
+                        | std::io::ErrorKind::ConnectionRefused
+                ) =>
+            {
+                return Ok(None);
+            }
+            Err(e) => return Err(e.into()),
+        };
+        if from.ip() != self.config.slave.ip() {
+            return Ok(None);
+        }
+        let Ok(pdu) = Pdu::decode(&buffer[..n]) else {
+            self.stats.dropped += 1;
+            return Ok(None);
+        };
+        match &pdu {
+            Pdu::Data {
+                seq,
+                data_id: OUTPUTS,
+                payload,
+            } => self.take_outputs(*seq, payload),
+            Pdu::StateChanged { state, .. } | Pdu::StateAck { state, .. } => {
+                if let Some(state) = State::from_u8(*state) {
+                    self.state = state;
+                }
+            }
+            // A heartbeat is sent once: if one was lost, the slave expects its id and refuses
+            // the next; the next request takes the id the slave expects.
+            Pdu::Nack {
+                resp_seq,
+                exp_seq,
+                error_code,
+                ..
+            } if Some(*resp_seq) == self.heartbeat_seq
+                && ErrorCode(*error_code) == ErrorCode::INVALID_SEQUENCE_ID
+                && *exp_seq != resp_seq.wrapping_add(1) =>
+            {
+                self.heartbeat_seq = None;
+                self.next_seq = *exp_seq;
+                self.stats.resyncs += 1;
+            }
+            _ => {}
+        }
+        Ok(Some(pdu))
     }
 
     fn take_outputs(&mut self, seq: u16, payload: &[u8]) {
@@ -518,8 +630,22 @@ impl Session {
                 self.stats.stale += 1;
                 return;
             }
+            self.stats.lost += u64::from(ahead - 1);
         }
         self.out_seq = Some(seq);
+        self.out_read_at = Instant::now();
         self.outputs = values;
     }
+}
+
+/// What came back for a request.
+enum Answer {
+    /// ACK, RSP_state_ack, or a NACK saying the slave has taken this id.
+    Taken,
+    /// NACK INVALID_SEQUENCE_ID expecting this other id.
+    Expecting(u16),
+    /// Any other NACK, and the id the slave expects next.
+    Refused(ErrorCode, u16),
+    /// Nothing before the deadline.
+    None,
 }

@@ -120,9 +120,10 @@ impl<C: Clock> Pace for Pacer<C> {
 }
 
 /// Lateness of the points in whole microseconds: exact counts up to 10 ms, above that only the
-/// count and the maximum, so memory stays fixed however long the run.
+/// count and the maximum, so memory stays fixed however long the run. Also any other delay
+/// that a real-time run reports in quantiles (the DCP participant's round trips).
 #[derive(Debug, Clone)]
-struct Lateness {
+pub(crate) struct Lateness {
     /// `buckets[k]`: points that started k µs late (k < BUCKETS).
     buckets: Vec<u64>,
     beyond: u64,
@@ -146,7 +147,7 @@ impl Default for Lateness {
 }
 
 impl Lateness {
-    fn record(&mut self, late: Duration, missed: bool) {
+    pub(crate) fn record(&mut self, late: Duration, missed: bool) {
         self.points += 1;
         self.missed += u64::from(missed);
         self.max = self.max.max(late);
@@ -172,7 +173,7 @@ impl Lateness {
         None
     }
 
-    fn report(&self) -> PacingReport {
+    pub(crate) fn report(&self) -> PacingReport {
         PacingReport {
             points: self.points,
             p50_us: self.quantile(0.5),
@@ -197,16 +198,26 @@ pub struct PacingReport {
     pub missed: u64,
 }
 
-impl std::fmt::Display for PacingReport {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl PacingReport {
+    /// `p50 X us, p99 Y us, max Z us` (the quantiles above 10 ms as `> 10000 us`).
+    pub fn quantiles(&self) -> String {
         let us = |q: Option<u64>| q.map_or("> 10000 us".to_owned(), |v| format!("{v} us"));
-        write!(
-            f,
-            "real time: {} steps, lateness p50 {}, p99 {}, max {} us; {} missed deadlines",
-            self.points,
+        format!(
+            "p50 {}, p99 {}, max {} us",
             us(self.p50_us),
             us(self.p99_us),
-            self.max_us,
+            self.max_us
+        )
+    }
+}
+
+impl std::fmt::Display for PacingReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "real time: {} steps, lateness {}; {} missed deadlines",
+            self.points,
+            self.quantiles(),
             self.missed
         )
     }

@@ -39,6 +39,9 @@ pub struct SlaveStats {
     pub dat_received: u64,
     /// DAT whose sequence id did not follow the last one (a gap, a duplicate or reordering).
     pub dat_gaps: u64,
+    /// Sequence ids skipped by the newest DAT applied: inputs never applied (lost, or arrived
+    /// after a newer one and then stale).
+    pub dat_lost: u64,
     /// DAT older than (or equal to) the newest received, not applied.
     pub dat_stale: u64,
     /// DAT dropped for a wrong length or undecodable payload.
@@ -761,6 +764,7 @@ impl Slave {
                 self.stats.dat_stale += 1;
                 return;
             }
+            self.stats.dat_lost += u64::from(ahead - 1);
         }
         self.data_in.insert(data_id, seq);
         for ((vr, _), value) in layout.values().zip(values) {

@@ -1,4 +1,5 @@
 //! Shared by the tests of the dcp crate.
 #![allow(dead_code)]
 
+pub mod proxy;
 pub mod trace;

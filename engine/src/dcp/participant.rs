@@ -7,9 +7,13 @@
 //!
 //! SRT: the slave steps on its own clock from STC_run; the participant runs on the engine's
 //! pacer (absolute deadlines), reads at each point the output DAT of that point, waiting for it
-//! up to half a step past the deadline (late or missing: counted, the last value held), and
-//! streams the inputs as soon as they are set. After `max_missed` consecutive misses the run
-//! stops with an error, the results so far kept.
+//! up to half a step past the point's time counted from when STC_run was sent (late or
+//! missing: counted, the last value held), and streams the inputs as soon as they are set.
+//! After `max_missed` consecutive misses the run stops with an error, the results so far kept.
+//!
+//! Both modes time the data round trip: NRT the exchange of a step (the input DAT out, the
+//! output DAT after STC_do_step and STC_send_outputs back), SRT the loop from the input DAT of
+//! point n to the output DAT of point n + 1, the first the slave computed with it.
 
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
@@ -19,7 +23,7 @@ use dcp::master::{MasterConfig, MasterError, Session};
 use dcp::value::Value;
 use dcp::{DataType, OpMode};
 
-use crate::pacer::{Pace, Pacer};
+use crate::pacer::{Lateness, Pace, Pacer};
 use crate::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
 
 /// NRT or SRT.
@@ -29,14 +33,6 @@ pub enum Mode {
     Nrt,
     #[serde(rename = "SRT")]
     Srt,
-}
-
-/// What the SRT master saw.
-#[derive(Debug, Clone, Copy, Default)]
-struct Counts {
-    points: u64,
-    missed: u64,
-    consecutive: u32,
 }
 
 /// A remote DCP slave.
@@ -57,7 +53,9 @@ pub struct DcpParticipant {
     start_time: f64,
     point: u64,
     fetched: bool,
-    counts: Counts,
+    /// SRT: when the inputs of the last point went out.
+    inputs_sent: Option<Instant>,
+    round_trip: Lateness,
 }
 
 impl DcpParticipant {
@@ -155,7 +153,8 @@ impl DcpParticipant {
             start_time: 0.0,
             point: 0,
             fetched: true,
-            counts: Counts::default(),
+            inputs_sent: None,
+            round_trip: Lateness::default(),
         })
     }
 
@@ -216,24 +215,35 @@ impl DcpParticipant {
         }
         self.fetched = true;
         let offset = (self.point as f64 * self.tick).max(0.0);
-        let deadline = self.origin + Duration::from_secs_f64(offset + self.tick / 2.0);
         let seq = self.point as u16;
-        let arrived = self
-            .session()?
-            .receive_until(seq, deadline)
+        let (max_missed, slave) = (self.max_missed, self.config.slave);
+        let (origin, wait) = (
+            self.origin,
+            Duration::from_secs_f64(offset + self.tick / 2.0),
+        );
+        let session = self.session()?;
+        let deadline = session.run_origin().unwrap_or(origin) + wait;
+        let arrived = session
+            .await_point(seq, deadline)
             .map_err(|e| self.master_error(e))?;
-        self.counts.points += 1;
+        let Some(session) = self.session.as_ref() else {
+            return Ok(());
+        };
+        let consecutive = session.consecutive_missed();
         if arrived {
-            self.counts.consecutive = 0;
+            if let Some(sent) = self.inputs_sent.take()
+                && session.output_seq() == Some(seq)
+            {
+                let loop_delay = session.output_read_at().saturating_duration_since(sent);
+                self.round_trip.record(loop_delay, false);
+            }
             return Ok(());
         }
-        self.counts.missed += 1;
-        self.counts.consecutive += 1;
-        if self.counts.consecutive >= self.max_missed {
+        self.inputs_sent = None;
+        if consecutive >= max_missed {
             return Err(self.error(format!(
-                "{} consecutive outputs late or missing (max_missed = {}): the link to the \
-                 slave at {} is lost",
-                self.counts.consecutive, self.max_missed, self.config.slave
+                "{consecutive} consecutive outputs late or missing (max_missed = {max_missed}): \
+                 the link to the slave at {slave} is lost"
             )));
         }
         Ok(())
@@ -246,23 +256,36 @@ impl DcpParticipant {
     fn report(&self) {
         let Some(session) = &self.session else { return };
         let stats = session.stats();
-        if self.mode == Mode::Srt {
-            let pacing = self
-                .pacer
-                .as_ref()
-                .map(|p| p.report().to_string())
-                .unwrap_or_default();
-            crate::eprintln_or_drop!(
-                "{}: DCP SRT {pacing}; outputs late or missing at {} of {} points (last value \
-                 held); output sequence gaps {}, stale {}, dropped {}; resent requests {}",
+        let round_trip = self.round_trip.report();
+        let counts = format!(
+            "output sequence gaps {}, skipped {}, stale {}, dropped {}; resent requests {}",
+            stats.gaps, stats.lost, stats.stale, stats.dropped, stats.resends
+        );
+        match self.mode {
+            Mode::Srt => {
+                let pacing = self
+                    .pacer
+                    .as_ref()
+                    .map(|p| p.report().to_string())
+                    .unwrap_or_default();
+                crate::eprintln_or_drop!(
+                    "{}: DCP SRT {pacing}; outputs late or missing at {} of {} points (last \
+                     value held); {counts}; loop from input DAT n to output DAT n+1: {} \
+                     points, {}",
+                    self.name,
+                    stats.missed,
+                    stats.points,
+                    round_trip.points,
+                    round_trip.quantiles()
+                );
+            }
+            Mode::Nrt => crate::eprintln_or_drop!(
+                "{}: DCP NRT {} steps; step exchange (input DAT, STC_do_step, STC_send_outputs, \
+                 output DAT back): {}; {counts}",
                 self.name,
-                self.counts.missed,
-                self.counts.points,
-                stats.gaps,
-                stats.stale,
-                stats.dropped,
-                stats.resends
-            );
+                round_trip.points,
+                round_trip.quantiles()
+            ),
         }
     }
 }
@@ -398,13 +421,16 @@ impl Participant for DcpParticipant {
                         self.tick
                     )));
                 }
+                let started = Instant::now();
                 let result = self.session()?.step(&inputs, steps as u32);
                 result.map_err(|e| self.master_error(e))?;
+                self.round_trip.record(started.elapsed(), false);
             }
             Mode::Srt => {
                 self.fetch()?;
                 let result = self.session()?.send_inputs(&inputs);
                 result.map_err(|e| self.master_error(e))?;
+                self.inputs_sent = Some(Instant::now());
             }
         }
         Ok(StepOutcome::Completed)
