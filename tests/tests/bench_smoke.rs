@@ -21,9 +21,10 @@ fn the_bench_runs_every_item_at_tiny_sizes() {
         // The Python half needs the venv; without it the rows say "not measured".
         no_python: cross_tool_tests::python().is_err(),
         markdown: None,
+        only: Vec::new(),
     };
     let table = xtask::bench::run(&options).unwrap();
-    for item in ["1", "2", "3", "4", "5", "6"] {
+    for item in ["1", "2", "3", "4", "5", "6", "15"] {
         assert!(
             table.rows.iter().any(|r| r.item == item),
             "no row for item {item}:\n{}",

@@ -11,6 +11,7 @@
 //! figures of the Rust loop and of fmpy.
 
 mod binaries;
+mod dcp;
 mod machine;
 mod measure;
 mod scenarios;
@@ -40,7 +41,12 @@ pub struct BenchOptions {
     pub no_python: bool,
     /// Also write the Markdown table here.
     pub markdown: Option<PathBuf>,
+    /// Only these parts ([`PARTS`]); all when empty.
+    pub only: Vec<String>,
 }
+
+/// The parts of a bench run, in order, as `--only` names them.
+pub const PARTS: [&str; 6] = ["coupled", "alone", "sweeps", "memory", "plant", "dcp"];
 
 impl Default for BenchOptions {
     fn default() -> Self {
@@ -49,6 +55,7 @@ impl Default for BenchOptions {
             repeats: 5,
             no_python: false,
             markdown: None,
+            only: Vec::new(),
         }
     }
 }
@@ -63,6 +70,9 @@ struct Sizes {
     sweep_runs: usize,
     sweep_stop: f64,
     python: f64,
+    /// The DCP sessions: SRT and NRT.
+    dcp_srt: f64,
+    dcp_nrt: f64,
 }
 
 impl Sizes {
@@ -76,6 +86,8 @@ impl Sizes {
                 sweep_runs: 4,
                 sweep_stop: 0.2,
                 python: 0.2,
+                dcp_srt: 2.0,
+                dcp_nrt: 1.0,
             }
         } else {
             Sizes {
@@ -86,6 +98,8 @@ impl Sizes {
                 sweep_runs: 256,
                 sweep_stop: 10.0,
                 python: 50.0,
+                dcp_srt: 60.0,
+                dcp_nrt: 10.0,
             }
         }
     }
@@ -117,16 +131,39 @@ pub fn run(options: &BenchOptions) -> Result<Table> {
         quick: options.quick,
     };
     let mut rows = Vec::new();
-    eprintln!("bench: 1-2 coupled runs ...");
-    rows.extend(bench.coupled()?);
-    eprintln!("bench: 3 one FMU alone ...");
-    rows.extend(bench.alone()?);
-    eprintln!("bench: 4 sweeps ...");
-    rows.extend(bench.sweeps()?);
-    eprintln!("bench: 5 memory ...");
-    rows.extend(bench.memory()?);
-    eprintln!("bench: 6 plant cost and accuracy ...");
-    rows.extend(bench.plant()?);
+    let wanted = |part: &str| options.only.is_empty() || options.only.iter().any(|o| o == part);
+    if wanted("coupled") {
+        eprintln!("bench: 1-2 coupled runs ...");
+        rows.extend(bench.coupled()?);
+    }
+    if wanted("alone") {
+        eprintln!("bench: 3 one FMU alone ...");
+        rows.extend(bench.alone()?);
+    }
+    if wanted("sweeps") {
+        eprintln!("bench: 4 sweeps ...");
+        rows.extend(bench.sweeps()?);
+    }
+    if wanted("memory") {
+        eprintln!("bench: 5 memory ...");
+        rows.extend(bench.memory()?);
+    }
+    if wanted("plant") {
+        eprintln!("bench: 6 plant cost and accuracy ...");
+        rows.extend(bench.plant()?);
+    }
+    if wanted("dcp") {
+        eprintln!(
+            "bench: issue 15 DCP in real time ({} s SRT, {} s NRT) ...",
+            bench.sizes.dcp_srt, bench.sizes.dcp_nrt
+        );
+        rows.extend(dcp::rows(
+            &bench.binaries,
+            &bench.scratch,
+            bench.sizes.dcp_srt,
+            bench.sizes.dcp_nrt,
+        )?);
+    }
     let table = Table {
         machine,
         repeats,
@@ -537,14 +574,16 @@ fn not_measured(item: &'static str, figure: &str, why: &str) -> Row {
 }
 
 const USAGE: &str = "\
-usage: cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE]
+usage: cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE] [--only PART,...]
 
 Builds the FMUs, qcar and the bench binaries (release), runs every figure of BENCHMARKS.md with
 interleaved repetitions and prints each against its comparison.
   --quick          tiny sizes, one repetition: checks that everything runs
   --repeats N      rounds of interleaved repetitions, median counts (default 5)
   --no-python      leave out fmpy and fmucontainer
-  --markdown FILE  also write the table as Markdown";
+  --markdown FILE  also write the table as Markdown
+  --only PART,...  only these parts: coupled (items 1-2), alone (3), sweeps (4), memory (5),
+                   plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated)";
 
 /// `cargo xtask bench ARGS`: parses the arguments, runs, prints; fails if a target is missed
 /// only in the sense of saying so (the exit status stays 0: a missed target is a finding).
@@ -568,6 +607,15 @@ pub fn main(mut args: impl Iterator<Item = String>) -> Result<()> {
                 options.markdown = Some(PathBuf::from(
                     args.next().context("--markdown needs a file")?,
                 ));
+            }
+            "--only" => {
+                let list = args.next().context("--only needs a list of parts")?;
+                for part in list.split(',').map(str::trim) {
+                    if !PARTS.contains(&part) {
+                        anyhow::bail!("--only: no part `{part}` (the parts: {})", PARTS.join(", "));
+                    }
+                    options.only.push(part.to_owned());
+                }
             }
             "-h" | "--help" => {
                 println!("{USAGE}");

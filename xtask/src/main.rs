@@ -10,7 +10,7 @@ usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
 
        cargo xtask cross-check --out DIR [--platform LIST]
 
-       cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE]
+       cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE] [--only PART,...]
 
 Builds the FMU libraries and writes target/fmu/QuarterCar.fmu and target/fmu/SuspensionController.fmu,
 each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64).
