@@ -80,7 +80,9 @@ impl SlaveProcess {
 }
 
 /// The rig experiment: the skyhook controller in process, the plant over DCP, 1 ms steps,
-/// the road up 0.1 m at 1 s and down at 25 s (shorter runs: up only), every step recorded.
+/// the road up 0.1 m at 1 s and down at 25 s, every step recorded. `max_missed` is raised
+/// from 10 to 60000: on a shared machine a stall of more than 10 ms would end the run, and
+/// the bench is to count such misses over the whole minute, not stop at the first.
 fn experiment(dir: &Path, binaries: &Binaries, dcpx: &Path, mode: &str, stop: f64) -> PathBuf {
     let port = free_port();
     let text = format!(
@@ -97,6 +99,7 @@ kind = "dcp"
 description = {dcpx:?}
 bind = "127.0.0.1:{port}"
 mode = "{mode}"
+max_missed = 60000
 
 [participants.controller]
 kind = "fmu"
