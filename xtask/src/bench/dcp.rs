@@ -5,6 +5,11 @@
 //! first output DAT computed with it; then the same pair in NRT, unpaced, for the round trip of
 //! a step's exchange (the input DAT out, the output DAT back after STC_do_step and
 //! STC_send_outputs). The figures are what `qcar run` and `qcar dcp-slave` print at the end.
+//!
+//! The SRT session runs twice: with the default scheduler, as anyone starting `qcar` gets it,
+//! and with both processes under SCHED_FIFO (`chrt -f 50`, where allowed), as a rig PC would
+//! run them: on a shared machine the difference is the neighbours' share of the cores. The
+//! kernel's real-time throttling (95 % of each second by default) stays in force.
 
 use anyhow::{Context, Result, bail};
 use std::io::Read;
@@ -22,11 +27,64 @@ struct SlaveProcess {
     dcpx: PathBuf,
 }
 
+/// How the processes are scheduled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scheduling {
+    Default,
+    /// SCHED_FIFO priority 50 through `chrt`.
+    Fifo,
+}
+
+impl Scheduling {
+    /// `program args...`, under `chrt -f 50` for [`Scheduling::Fifo`].
+    fn command(self, program: &Path) -> Command {
+        match self {
+            Scheduling::Default => Command::new(program),
+            Scheduling::Fifo => {
+                let mut c = Command::new(CHRT);
+                c.args(["-f", "50"]).arg(program);
+                c
+            }
+        }
+    }
+
+    fn job(self, program: &Path, args: &[&str]) -> Job {
+        match self {
+            Scheduling::Default => Job::new(program, args),
+            Scheduling::Fifo => {
+                let mut job = Job::new(CHRT, &["-f", "50"]);
+                job.args.push(program.display().to_string());
+                job.args.extend(args.iter().map(|a| (*a).to_owned()));
+                job
+            }
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Scheduling::Default => "default scheduler",
+            Scheduling::Fifo => "both under SCHED_FIFO 50",
+        }
+    }
+
+    /// Whether this machine lets us use it.
+    fn available(self) -> bool {
+        self == Scheduling::Default
+            || Command::new(CHRT)
+                .args(["-f", "50", "true"])
+                .status()
+                .is_ok_and(|s| s.success())
+    }
+}
+
+const CHRT: &str = "chrt";
+
 impl SlaveProcess {
-    fn start(binaries: &Binaries, dir: &Path, name: &str) -> Result<Self> {
+    fn start(binaries: &Binaries, dir: &Path, name: &str, scheduling: Scheduling) -> Result<Self> {
         let dcpx = dir.join(format!("{name}.dcpx"));
         let _ = std::fs::remove_file(&dcpx);
-        let child = Command::new(&binaries.qcar)
+        let child = scheduling
+            .command(&binaries.qcar)
             .arg("dcp-slave")
             .arg(&binaries.plant_fmu)
             .args(["--bind", "127.0.0.1:0", "--once", "--write-description"])
@@ -159,18 +217,42 @@ fn line_of<'a>(stderr: &'a str, mark: &str) -> Result<&'a str> {
         .with_context(|| format!("no `{mark}` line in qcar run's output:\n{stderr}"))
 }
 
-/// Runs the SRT session of `stop` s and the NRT one of `nrt_stop` s; the rows.
+/// Runs the SRT session of `stop` s (under each scheduling) and the NRT one of `nrt_stop` s;
+/// the rows.
 pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Result<Vec<Row>> {
     let dir = scratch.join("dcp");
     std::fs::create_dir_all(&dir)?;
     let mut rows = Vec::new();
+    for scheduling in [Scheduling::Default, Scheduling::Fifo] {
+        if !scheduling.available() {
+            rows.push(Row {
+                item: "15",
+                figure: format!("DCP SRT 1 kHz, {}", scheduling.name()),
+                measured: "not measured: `chrt -f 50` is not allowed here".into(),
+                comparison: String::new(),
+                ratio: String::new(),
+                target: String::new(),
+                verdict: Verdict::Info,
+            });
+            continue;
+        }
+        rows.extend(srt_rows(binaries, &dir, stop, scheduling)?);
+    }
+    rows.push(nrt_row(binaries, &dir, nrt_stop)?);
+    Ok(rows)
+}
 
-    let slave = SlaveProcess::start(binaries, &dir, "srt")?;
-    let srt = experiment(&dir, binaries, &slave.dcpx, "SRT", stop);
-    let sample = measure(
-        &Job::new(&binaries.qcar, &["run", &srt.display().to_string()]),
-        &dir,
-    );
+fn srt_rows(
+    binaries: &Binaries,
+    dir: &Path,
+    stop: f64,
+    scheduling: Scheduling,
+) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    let slave = SlaveProcess::start(binaries, dir, "srt", scheduling)?;
+    let srt = experiment(dir, binaries, &slave.dcpx, "SRT", stop);
+    let run = scheduling.job(&binaries.qcar, &["run", &srt.display().to_string()]);
+    let sample = measure(&run, dir);
     let slave_err = slave.finish()?;
     let sample = sample?;
     let line = line_of(&sample.stderr, "DCP SRT")?;
@@ -193,10 +275,11 @@ pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Re
         .to_owned();
     let reference = "DCPLib's SRT example: 10 ms steps, single intervals 6.1 to 13.8 ms \
                      (3.9 ms early to 3.8 ms late)";
+    let how = scheduling.name();
     rows.push(Row {
         item: "15",
         figure: format!(
-            "DCP SRT 1 kHz over 127.0.0.1, {stop} s: step start against its deadline \
+            "DCP SRT 1 kHz over 127.0.0.1, {stop} s, {how}: step start against its deadline \
              (`qcar run` master with the controller FMU, `qcar dcp-slave` plant)"
         ),
         measured: format!(
@@ -211,7 +294,7 @@ pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Re
     rows.push(Row {
         item: "15",
         figure: format!(
-            "DCP SRT, {stop} s: the slave's outputs read after their point's deadline (+ half a \
+            "DCP SRT, {stop} s, {how}: the slave's outputs read after their point's deadline (+ half a \
              step) or not at all (last value held)"
         ),
         measured: format!("{late:.0} of {points:.0} points"),
@@ -223,7 +306,7 @@ pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Re
     rows.push(Row {
         item: "15",
         figure: format!(
-            "DCP SRT, {stop} s: loop from the input DAT of point n to the output DAT of point \
+            "DCP SRT, {stop} s, {how}: loop from the input DAT of point n to the output DAT of point \
              n+1, the first the slave computed with it"
         ),
         measured: us(loop_delay),
@@ -233,18 +316,23 @@ pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Re
         verdict: Verdict::Info,
     });
 
-    let slave = SlaveProcess::start(binaries, &dir, "nrt")?;
-    let nrt = experiment(&dir, binaries, &slave.dcpx, "NRT", nrt_stop);
+    Ok(rows)
+}
+
+/// The NRT session, default scheduler: the round trip of each step's exchange.
+fn nrt_row(binaries: &Binaries, dir: &Path, nrt_stop: f64) -> Result<Row> {
+    let slave = SlaveProcess::start(binaries, dir, "nrt", Scheduling::Default)?;
+    let nrt = experiment(dir, binaries, &slave.dcpx, "NRT", nrt_stop);
     let sample = measure(
         &Job::new(&binaries.qcar, &["run", &nrt.display().to_string()]),
-        &dir,
+        dir,
     );
     slave.finish()?;
     let sample = sample?;
     let line = line_of(&sample.stderr, "DCP NRT")?;
     let exchange = quantiles(line, "output DAT back")
         .with_context(|| format!("cannot read the DCP NRT line:\n{line}"))?;
-    rows.push(Row {
+    Ok(Row {
         item: "15",
         figure: format!(
             "DCP NRT over 127.0.0.1, {nrt_stop} s of 1 ms steps unpaced: round trip of a step's \
@@ -255,8 +343,7 @@ pub fn rows(binaries: &Binaries, scratch: &Path, stop: f64, nrt_stop: f64) -> Re
         ratio: String::new(),
         target: String::new(),
         verdict: Verdict::Info,
-    });
-    Ok(rows)
+    })
 }
 
 #[cfg(test)]
