@@ -96,7 +96,10 @@ impl SlaveProcess {
                 "spring_lift",
                 "true",
             ])
-            .args(["--safe-value", "F", "0"])
+            // The fail-safe ramps F to 0 N after 3 + 10 ms without input, as on the rig, but
+            // does not stop the slave within the minute: a stall of the shared machine longer
+            // than 100 ms (one of 164 ms ended a run) is counted, not fatal.
+            .args(["--safe-value", "F", "0", "--stop-ms", "60000"])
             .stderr(Stdio::piped())
             .spawn()
             .context("cannot start qcar dcp-slave")?;
@@ -273,6 +276,19 @@ fn srt_rows(
         .unwrap_or_default()
         .trim_start_matches("qcar dcp-slave: ")
         .to_owned();
+    // Each time the master fell silent long enough for the safe value: how long at most.
+    let silences: Vec<f64> = slave_err
+        .lines()
+        .filter(|l| l.contains("the safe values are in force"))
+        .filter_map(|l| after(l, "no input for "))
+        .collect();
+    let failsafe = match silences.iter().copied().reduce(f64::max) {
+        Some(longest) => format!(
+            "; the fail-safe brought F to 0 N {} times (master silent up to {longest} ms)",
+            silences.len()
+        ),
+        None => "; the fail-safe never acted".to_owned(),
+    };
     let reference = "DCPLib's SRT example: 10 ms steps, single intervals 6.1 to 13.8 ms \
                      (3.9 ms early to 3.8 ms late)";
     let how = scheduling.name();
@@ -298,7 +314,7 @@ fn srt_rows(
              step) or not at all (last value held)"
         ),
         measured: format!("{late:.0} of {points:.0} points"),
-        comparison: format!("slave: {slave_line}"),
+        comparison: format!("slave: {slave_line}{failsafe}"),
         ratio: String::new(),
         target: String::new(),
         verdict: Verdict::Info,
