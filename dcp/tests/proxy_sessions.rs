@@ -11,8 +11,10 @@
 //!   delayed by more than half a tick (the slave sends the next output one tick later);
 //! - NRT: lost or duplicated requests and answers are resent and NACKed exactly as the log says,
 //!   and the results equal those of a clean link bit for bit;
-//! - a cut link: the slave's fail-safe reaches its safe value 12 to 13 ms after the last input
-//!   it got, and stops stepping 100 ms after it.
+//! - a cut link: the slave's fail-safe reaches its safe value no earlier than 12 ms after the
+//!   last input it got, and stops stepping no earlier than 100 ms after it;
+//! - lost heartbeats: the master takes the sequence id the slave's NACK expects, and the
+//!   session goes on.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod support;
@@ -750,4 +752,77 @@ fn a_request_lost_three_times_ends_the_session_with_a_timeout_naming_it() {
     assert_eq!(logs[TO_SLAVE].count(Fate::Cut), 3);
     assert!(logs[TO_MASTER].arrivals.is_empty());
     drop(slave);
+}
+
+#[test]
+fn lost_heartbeats_are_resynchronised_and_the_session_goes_on() {
+    // The 15 requests of the set-up pass; then 30 % of the control PDUs to the slave are lost:
+    // the heartbeats (INF_state every 20 ms, sent once each), STC_stop and STC_deregister.
+    let slave = SlaveThread::start(FailSafe {
+        stop: Duration::from_secs(60),
+        ..FailSafe::default()
+    });
+    let proxy = Proxy::start(
+        format!("127.0.0.1:{}", slave.port).parse().unwrap(),
+        impair(101, |i| {
+            i.only = Only::Control;
+            i.spare = 15;
+            i.drop = 0.3;
+        }),
+        Impairments::none(102),
+    );
+    let config = MasterConfig {
+        slave: proxy.front(),
+        uuid: UUID,
+        op_mode: OpMode::Srt,
+        dcp_id: 1,
+        time_res: (1, 1000),
+        inputs: vec![(1, DataType::Float64)],
+        outputs: vec![(2, DataType::Float64)],
+        source_port: slave.port,
+        timeout: Duration::from_millis(100),
+        heartbeat: Some(Duration::from_millis(20)),
+    };
+    let mut m = Session::new(UdpSocket::bind("127.0.0.1:0").unwrap(), config);
+    m.setup().unwrap();
+    m.initialize(&[Value::Real(0.0)]).unwrap();
+    m.start().unwrap();
+    let origin = m.run_origin().unwrap();
+    for n in 1..=POINTS {
+        let deadline = origin + TICK * u32::from(n) + TICK / 2;
+        m.await_point(n, deadline).unwrap();
+        m.send_inputs(&[Value::Real(1.0)]).unwrap();
+    }
+    m.finish().unwrap();
+    let stats = m.stats();
+    let (ended, slave_stats) = slave.join();
+    let logs = proxy.finish();
+    assert_eq!(ended, Ended::Deregistered);
+    let heartbeats = |fate| {
+        logs[TO_SLAVE]
+            .arrivals
+            .iter()
+            .filter(|a| a.fate == fate)
+            .filter(|a| matches!(Pdu::decode(&a.bytes), Ok(Pdu::InfState { .. })))
+            .count()
+    };
+    assert!(heartbeats(Fate::Drop) > 0 && heartbeats(Fate::Pass) > 0);
+    let (nacks, _) = slave_answers(&logs[TO_SLAVE]);
+    assert_eq!(slave_stats.nacks, nacks);
+    // The slave refused ids ahead of the one it expected, and the master took the id it asked
+    // for (once per NACK, unless a stalled master sent the next heartbeat before reading it).
+    let ahead = logs[TO_MASTER]
+        .deliveries
+        .iter()
+        .filter(|d| {
+            matches!(Pdu::decode(&d.bytes), Ok(Pdu::Nack { resp_seq, exp_seq, error_code, .. })
+                if ErrorCode(error_code) == ErrorCode::INVALID_SEQUENCE_ID
+                    && exp_seq != resp_seq.wrapping_add(1))
+        })
+        .count() as u64;
+    assert!(ahead > 0);
+    assert!(
+        stats.resyncs >= 1 && stats.resyncs <= ahead,
+        "{stats:?}, {ahead}"
+    );
 }
