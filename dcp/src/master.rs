@@ -5,7 +5,12 @@
 //! DCPLib has no retransmission; this master resends a request whose answer does not come
 //! within the timeout (same sequence id, at most [`ATTEMPTS`] times): if the slave had taken
 //! it and only the answer was lost, the slave's NACK INVALID_SEQUENCE_ID expecting the next id
-//! says so, and counts as the ACK. A lost NTF is recovered with INF_state.
+//! says so, and counts as the ACK. A lost NTF is recovered with INF_state (itself resent). A
+//! NACK INVALID_SEQUENCE_ID expecting another id means a request of ours never arrived (a
+//! heartbeat is sent once): the next request goes with the id the slave expects.
+//!
+//! In SRT, [`Session::await_point`] counts the points and the outputs late or missing, timed
+//! from [`Session::run_origin`], which is never after the slave's own clock started.
 
 use std::net::{IpAddr, SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
