@@ -8,28 +8,14 @@
 #[path = "../../engine/tests/importer_support/mod.rs"]
 mod importer_support;
 
+mod cli_support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use importer_support::{FmuFiles, Scratch, exact, scratch};
-
-fn qcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_qcar"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn decay_fmu(name: &str) -> (Scratch, PathBuf) {
-    let dir = scratch(name);
-    let fmu = FmuFiles::decay().write(&dir.join("decay.fmu"));
-    (dir, fmu)
-}
+use cli_support::{decay_fmu, qcar, text};
+use importer_support::exact;
 
 /// A road-only experiment (no FMU needed) of `stop` s at 10 ms, a row every `interval` s.
 fn road_experiment(dir: &Path, stop: f64, interval: f64) -> PathBuf {

@@ -6,28 +6,14 @@
 #[path = "../../engine/tests/importer_support/mod.rs"]
 mod importer_support;
 
+mod cli_support;
+
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
+use cli_support::{decay_fmu, qcar, text};
 use importer_support::{FmuFiles, GUID, Scratch, exact, scratch};
-
-fn qcar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_qcar"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn decay_fmu(name: &str) -> (Scratch, PathBuf) {
-    let dir = scratch(name);
-    let fmu = FmuFiles::decay().write(&dir.join("decay.fmu"));
-    (dir, fmu)
-}
 
 /// The CSV's header names and rows of numbers.
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
