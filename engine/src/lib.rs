@@ -34,6 +34,7 @@ pub mod input;
 pub mod loader;
 pub mod pacer;
 pub mod participant;
+pub mod pass;
 pub mod results;
 pub mod road;
 pub mod sensors;

@@ -24,6 +24,7 @@ impl Registry {
             .with("table", kinds::table::read)
             .with("dcp", kinds::dcp::read)
             .with("sensors", kinds::sensors::read)
+            .with("pass", kinds::pass::read)
     }
 
     /// Adds (or replaces) a kind, for applications with participants of their own.
