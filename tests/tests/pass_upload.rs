@@ -15,6 +15,9 @@ use cross_tool_tests::fmus;
 use engine::algorithm;
 use engine::experiment::{Assembled, Environment, Experiment};
 use engine::loader::Loader;
+use engine::pass::high_pass::high_pass;
+use engine::road::{RandomRoad, RandomRoadSpec, RoadClass};
+use roadmap::evaluate::Truth;
 use roadmap::{MapClient, PassStatus, PassSummary};
 
 /// One car: its sensors' seed and biases (body, wheel m/s^2; deflection m) and its GNSS error.
@@ -180,6 +183,34 @@ fn two_cars_into_one_map_file_align_and_fuse() {
         profile.counts.iter().all(|&c| c == 2),
         "every cell of 50-150 m has both passes"
     );
+    // And it is the road, high-passed as the passes were: the true road of the experiment
+    // (seed 2026) every 1 cm over 0-220 m through the same filter, compared in the middle.
+    let road = RandomRoad::new(RandomRoadSpec::class(RoadClass::C, 20.0, 2026)).unwrap();
+    let truth: Vec<f64> = (0..=22_000)
+        .map(|i| road.height_at(i as f64 * 0.01))
+        .collect();
+    let truth = high_pass(&truth, 0.01, 20.0);
+    let relief = (truth[5_000..15_000].iter().map(|h| h * h).sum::<f64>() / 10_000.0).sqrt();
+    let at = |x: f64| truth[((x / 0.01).round().max(0.0) as usize).min(truth.len() - 1)];
+    let errors = Truth::sample(&at, 0.0, 220.0, 0.01)
+        .errors(&profile, (50.0, 150.0), 1.0)
+        .unwrap();
+    eprintln!(
+        "map of 2 passes over 50-150 m: shape RMS {:.3} mm (best shift {:.2} m; the mean GNSS \
+         error is {:.2} m), absolute RMS {:.3} mm, against {:.3} mm of high-passed road",
+        errors.shape * 1e3,
+        errors.shift,
+        (FIRST.gnss_offset + SECOND.gnss_offset) / 2.0,
+        errors.absolute * 1e3,
+        relief * 1e3,
+    );
+    // The estimator's band error on class C at 20 m/s is 0.20 of the road's band relief
+    // (README, accuracy table); the map of two passes is no worse than that.
+    assert!(
+        errors.shape < 0.2 * relief,
+        "shape {} m, relief {relief} m",
+        errors.shape
+    );
 }
 
 #[test]
@@ -196,4 +227,17 @@ fn two_cars_through_the_server_align_and_fuse() {
     let passes = two_passes(&url, client.as_mut(), 20.0, folder.path());
     assert_aligned(&passes);
     server.stop().unwrap();
+}
+
+/// Why the high-pass: uploaded raw, the two cars' estimates correlate through their drifts
+/// (their biases differ in sign), not through the road, and the second pass is not fused.
+#[test]
+fn raw_estimates_of_two_cars_are_not_fused() {
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("raw.sqlite");
+    let map = path.to_str().unwrap();
+    let mut client = roadmap::connect(map, &roadmap::store::Options::default()).unwrap();
+    let passes = two_passes(map, client.as_mut(), 0.0, folder.path());
+    assert_eq!(passes[1].status, PassStatus::Weak);
+    assert!(passes[1].confidence.unwrap() < 0.5);
 }
