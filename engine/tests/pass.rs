@@ -12,7 +12,7 @@ use engine::participant::Participant;
 use engine::pass::{PassRecorder, PassSpec, PositionSource, TimeSource};
 use engine::road::{RandomRoad, RandomRoadSpec, RoadClass};
 use engine::sensors::standard_normal;
-use roadmap::{MapClient, PassStatus};
+use roadmap::PassStatus;
 
 const SPEED: f64 = 20.0;
 const STEP: f64 = 1e-3;

@@ -259,9 +259,8 @@ impl PassRecorder {
         } + self.gnss_error;
         let (height, sigma) = (self.inputs[HEIGHT as usize], self.inputs[SIGMA as usize]);
         let after_last = self.recorded.positions.last().is_none_or(|&p| position > p);
-        if !(height.is_finite() && sigma.is_finite() && sigma > 0.0 && position.is_finite())
-            || !after_last
-        {
+        let usable = height.is_finite() && sigma.is_finite() && sigma > 0.0;
+        if !(usable && position.is_finite() && after_last) {
             self.recorded.dropped += 1;
             return;
         }
