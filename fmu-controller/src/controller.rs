@@ -20,8 +20,9 @@ pub use params::ControllerParams;
 use crate::actuator::{ActuatorSample, ActuatorState};
 use crate::laws::pid::{self, PidSample, PidState};
 use crate::laws::{Law, Sample};
+use crate::laws::preview::design_preview;
 use crate::lqr::design_lqr;
-use crate::measurements::{InputError, Measurements};
+use crate::measurements::{InputError, Measurements, PREVIEW_SAMPLES, PerSample, PreviewInputs};
 use crate::semi_active;
 
 /// What the controller shows at a communication point.
@@ -44,7 +45,9 @@ pub struct ControllerOutputs {
 pub struct Controller {
     params: ControllerParams,
     lqr_gains: Option<[f64; 4]>,
+    preview_gains: Option<PerSample>,
     inputs: Measurements,
+    preview_inputs: PreviewInputs,
     pid: PidState,
     actuator: ActuatorState,
     h_prev: Option<f64>,
@@ -55,7 +58,9 @@ pub struct Controller {
 struct Snapshot {
     params: ControllerParams,
     lqr_gains: Option<[f64; 4]>,
+    preview_gains: Option<PerSample>,
     inputs: Measurements,
+    preview_inputs: PreviewInputs,
     pid: PidState,
     actuator: ActuatorState,
     h_prev: Option<f64>,
@@ -91,22 +96,52 @@ impl TryFrom<Snapshot> for Controller {
                 value: h,
             });
         }
-        if (s.params.law == Law::Lqr) != s.lqr_gains.is_some() {
+        let designed = matches!(s.params.law, Law::Lqr | Law::Preview);
+        if designed != s.lqr_gains.is_some() {
             return Err(StateError::Memory {
                 name: "lqr_gains",
                 value: f64::NAN,
             });
         }
+        check_preview_memory(&s)?;
         Ok(Self {
             params: s.params,
             lqr_gains: s.lqr_gains,
+            preview_gains: s.preview_gains,
             inputs: s.inputs,
+            preview_inputs: s.preview_inputs,
             pid: s.pid,
             actuator: s.actuator,
             h_prev: s.h_prev,
         })
     }
 }
+
+/// The preview law's part of a restored state: gains exactly when the law runs, all finite,
+/// finite inputs.
+fn check_preview_memory(s: &Snapshot) -> Result<(), StateError> {
+    s.preview_inputs.check().map_err(|e| StateError::Memory {
+        name: e.name,
+        value: e.value,
+    })?;
+    if (s.params.law == Law::Preview) != s.preview_gains.is_some() {
+        return Err(StateError::Memory {
+            name: "preview_gains",
+            value: f64::NAN,
+        });
+    }
+    let gains = s.preview_gains.unwrap_or_default();
+    if let Some(value) = gains.0.iter().copied().find(|v| !v.is_finite()) {
+        return Err(StateError::Memory {
+            name: "preview_gains",
+            value,
+        });
+    }
+    Ok(())
+}
+
+/// The gains a parameter set runs with: the LQR's (the lqr and preview laws) and the preview's.
+type Designed = (Option<[f64; 4]>, Option<PerSample>);
 
 /// One sample evaluated, with the memory to commit.
 struct Evaluation {
@@ -118,24 +153,32 @@ struct Evaluation {
 impl Controller {
     /// A controller at rest with the given parameters (runs the LQR design if selected).
     pub fn new(params: ControllerParams) -> Result<Self, ConfigError> {
-        let lqr_gains = Self::configure(&params)?;
+        let (lqr_gains, preview_gains) = Self::configure(&params)?;
         Ok(Self {
             params,
             lqr_gains,
+            preview_gains,
             inputs: Measurements::default(),
+            preview_inputs: PreviewInputs::default(),
             pid: PidState::default(),
             actuator: ActuatorState::default(),
             h_prev: None,
         })
     }
 
-    fn configure(params: &ControllerParams) -> Result<Option<[f64; 4]>, ConfigError> {
+    fn configure(params: &ControllerParams) -> Result<Designed, ConfigError> {
         params.validate()?;
-        if params.law == Law::Lqr {
-            let lqr = &params.laws.lqr;
-            Ok(Some(design_lqr(&lqr.vehicle, &lqr.weights)?.k))
-        } else {
-            Ok(None)
+        let lqr = &params.laws.lqr;
+        match params.law {
+            Law::Lqr => Ok((Some(design_lqr(&lqr.vehicle, &lqr.weights)?.k), None)),
+            Law::Preview => {
+                let dt = params.laws.preview.preview_dt;
+                let design = design_preview(&lqr.vehicle, &lqr.weights, PREVIEW_SAMPLES, dt)?;
+                let mut gains = PerSample::default();
+                gains.0.copy_from_slice(&design.gains);
+                Ok((Some(design.lqr.k), Some(gains)))
+            }
+            _ => Ok((None, None)),
         }
     }
 
@@ -143,13 +186,14 @@ impl Controller {
     /// reset when the PID is (re)entered or its measurement changes, so the derivative never
     /// differentiates across two different signals. On error nothing changes.
     pub fn set_params(&mut self, params: ControllerParams) -> Result<(), ConfigError> {
-        let lqr_gains = Self::configure(&params)?;
+        let (lqr_gains, preview_gains) = Self::configure(&params)?;
         let pid_entered = params.law == Law::Pid && self.params.law != Law::Pid;
         if pid_entered || params.laws.pid.measurement != self.params.laws.pid.measurement {
             self.pid = PidState::default();
         }
         self.params = params;
         self.lqr_gains = lqr_gains;
+        self.preview_gains = preview_gains;
         Ok(())
     }
 
@@ -166,12 +210,31 @@ impl Controller {
         Ok(())
     }
 
+    /// Sets the road ahead and the confidence in it for the current communication point (read
+    /// by the preview law); non-finite values are refused and the previous ones kept.
+    pub fn set_preview_inputs(&mut self, inputs: PreviewInputs) -> Result<(), InputError> {
+        inputs.check()?;
+        self.preview_inputs = inputs;
+        Ok(())
+    }
+
+    /// The current road ahead and confidence.
+    pub fn preview_inputs(&self) -> &PreviewInputs {
+        &self.preview_inputs
+    }
+
+    /// The preview gains designed, N/m per road sample, when the law is [`Law::Preview`].
+    pub fn preview_gains(&self) -> Option<&[f64; PREVIEW_SAMPLES]> {
+        self.preview_gains.as_ref().map(|g| &g.0)
+    }
+
     /// The current inputs.
     pub fn measurements(&self) -> &Measurements {
         &self.inputs
     }
 
-    /// The gains the LQR design produced, when the law is [`Law::Lqr`].
+    /// The gains the LQR design produced, when the law is [`Law::Lqr`] or [`Law::Preview`]
+    /// (its state feedback).
     pub fn designed_gains(&self) -> Option<[f64; 4]> {
         self.lqr_gains
     }
@@ -206,6 +269,7 @@ impl Controller {
     /// Back to rest (fmi2Reset): memory and inputs cleared, parameters kept.
     pub fn reset(&mut self) {
         self.inputs = Measurements::default();
+        self.preview_inputs = PreviewInputs::default();
         self.pid = PidState::default();
         self.actuator = ActuatorState::default();
         self.h_prev = None;
@@ -223,6 +287,8 @@ impl Controller {
             measurements: m,
             pid_output: pid.map(|s| s.unclamped),
             lqr_gains: self.lqr_gains,
+            preview: &self.preview_inputs,
+            preview_gains: self.preview_gains(),
         });
         let f_demand = if p.semi_active {
             semi_active::clip(law_force, m)

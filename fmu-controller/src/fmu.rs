@@ -6,7 +6,7 @@ use crate::actuator::Actuator;
 use crate::controller::{Controller, ControllerParams};
 use crate::laws::{Has, Law, LawParams, LawVariables, Tunes};
 use crate::lqr::design_lqr;
-use crate::measurements::Measurements;
+use crate::measurements::{Measurements, PreviewInputs, ZR_AHEAD_NAMES};
 use fmi_export::variables::{
     Access, Boolean, Enumeration, EnumerationType, Kind, Real, concat, count, table,
 };
@@ -25,16 +25,51 @@ pub const LAW_TYPE: EnumerationType = EnumerationType {
     items: Law::ITEMS,
 };
 
-/// Every output depends on every measurement at the same instant (the force is computed at the
-/// communication point).
-const MEASURED: &[&str] = &[
-    "susp_deflection",
-    "zs_dot",
-    "tire_deflection",
-    "zu_dot",
-    "zs",
-    "zs_ddot",
-];
+/// Declares the preview law's inputs, `zr_ahead_0 .. zr_ahead_49` and `preview_confidence`,
+/// bound to the staged copy the controller takes with the measurements
+/// ([`SuspensionController::after_set`]), and the list of every input the outputs depend on.
+macro_rules! preview_inputs {
+    ($($j:literal)+) => {
+        /// The road ahead and the confidence in it, read by the preview law.
+        const PREVIEW_INPUTS: &[V] = &[
+            $(V::input(
+                ZR_AHEAD_NAMES[$j],
+                concat!("Preview law: road height ", stringify!($j), "*preview_dt s ahead"),
+                Kind::Real(
+                    Real::unit("m").start(0.0),
+                    Access::read_write(
+                        |c| Ok(c.preview_inputs.zr_ahead.0[$j]),
+                        |c, zr| {
+                            c.preview_inputs.zr_ahead.0[$j] = zr;
+                            Ok(())
+                        },
+                    ),
+                ),
+            ),)+
+            V::input(
+                "preview_confidence",
+                "Preview law: trust in the road ahead, 0..1 (clamped); scales the feedforward, 0 = lqr",
+                Kind::Real(Real::unit("").start(0.0), field!(preview_inputs.confidence)),
+            ),
+        ];
+
+        /// Every output depends on every input at the same instant (the force is computed at
+        /// the communication point).
+        const MEASURED: &[&str] = &[
+            "susp_deflection",
+            "zs_dot",
+            "tire_deflection",
+            "zu_dot",
+            "zs",
+            "zs_ddot",
+            $(ZR_AHEAD_NAMES[$j],)+
+            "preview_confidence",
+        ];
+    };
+}
+
+preview_inputs!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29
+    30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49);
 
 /// The controller's own parameters; each law declares its own in its module.
 const PARAMETERS: &[V] = &[
@@ -197,6 +232,7 @@ const PARTS: &[&[V]] = &[
     LQR_GAINS,
     MEASUREMENTS,
     OUTPUTS,
+    PREVIEW_INPUTS,
 ];
 
 /// Every variable of SuspensionController.fmu. Start values equal [`ControllerParams::default`]
@@ -208,6 +244,8 @@ pub const VARIABLES: [V; count(PARTS)] = table(PARTS);
 pub struct SuspensionController {
     params: ControllerParams,
     inputs: Measurements,
+    /// The preview law's inputs, staged as the measurements are.
+    preview_inputs: PreviewInputs,
     running: Option<Controller>,
 }
 
@@ -226,6 +264,9 @@ impl SuspensionController {
         let mut controller = Controller::new(self.params).map_err(ModelError::invalid)?;
         controller
             .set_measurements(self.inputs)
+            .map_err(ModelError::invalid)?;
+        controller
+            .set_preview_inputs(self.preview_inputs)
             .map_err(ModelError::invalid)?;
         Ok(controller)
     }
@@ -293,7 +334,7 @@ impl Model for SuspensionController {
         model_name: "SuspensionController",
         model_identifier: "SuspensionController",
         description: "Active-suspension controller for a quarter car: passive, full-state (thesis eq. 2-17), \
-                      skyhook (eq. 2-18), PID, groundhook, hybrid and LQR laws, with semi-active clipping \
+                      skyhook (eq. 2-18), PID, groundhook, hybrid, LQR and preview (LQR plus the road ahead) laws, with semi-active clipping \
                       and an actuator model (force limit, rate limit, lag). Sampled: F is computed at each \
                       communication point and held over the step.",
         author: "qcar project",
@@ -324,6 +365,10 @@ impl Model for SuspensionController {
         };
         if let Err(error) = running.set_measurements(self.inputs) {
             self.inputs = *running.measurements();
+            return Err(ModelError::invalid(error));
+        }
+        if let Err(error) = running.set_preview_inputs(self.preview_inputs) {
+            self.preview_inputs = *running.preview_inputs();
             return Err(ModelError::invalid(error));
         }
         Ok(())

@@ -119,6 +119,7 @@ laws! {
     6 Hybrid => hybrid::Hybrid,
     4 Pid => pid::Pid,
     7 Lqr => lqr::Lqr,
+    8 Preview => preview::Preview,
 }
 
 /// A law's place in the registry: which [`Law`] its parameters are for.

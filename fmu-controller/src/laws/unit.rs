@@ -3,7 +3,7 @@
 //! The registry in [`super`] puts the laws together; nothing here knows any particular law.
 
 use crate::error::ConfigError;
-use crate::measurements::Measurements;
+use crate::measurements::{Measurements, PREVIEW_SAMPLES, PreviewInputs};
 use fmi_export::{ModelResult, Variable};
 
 /// A control law, given the parameters `P` of every law (a law may build on another's, as the
@@ -52,6 +52,11 @@ pub struct Sample<'a, P> {
     pub pid_output: Option<f64>,
     /// The gains the LQR designed, when the LQR law runs (designed once per parameter set).
     pub lqr_gains: Option<[f64; 4]>,
+    /// The road ahead and the confidence in it (read by the preview law only).
+    pub preview: &'a PreviewInputs,
+    /// The preview gains designed, N/m, when the preview law runs (with `lqr_gains`, its state
+    /// feedback).
+    pub preview_gains: Option<&'a [f64; PREVIEW_SAMPLES]>,
 }
 
 /// The [`Access`](fmi_export::variables::Access) of a field of a law's parameters (a path in
