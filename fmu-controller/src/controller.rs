@@ -19,8 +19,8 @@ pub use params::ControllerParams;
 
 use crate::actuator::{ActuatorSample, ActuatorState};
 use crate::laws::pid::{self, PidSample, PidState};
-use crate::laws::{Law, Sample};
 use crate::laws::preview::design_preview;
+use crate::laws::{Law, Sample};
 use crate::lqr::design_lqr;
 use crate::measurements::{InputError, Measurements, PREVIEW_SAMPLES, PerSample, PreviewInputs};
 use crate::semi_active;

@@ -62,12 +62,20 @@ fn assert_gains_match(vehicle: &Vehicle, weights: &LqrWeights, n: usize, dt: f64
     }
     // A level road ahead, whatever its height, gives no feedforward.
     let sum: f64 = design.gains.iter().sum();
-    assert!(sum.abs() <= 1e-12 * scale * n as f64, "sum of kp = {sum:e} N/m");
+    assert!(
+        sum.abs() <= 1e-12 * scale * n as f64,
+        "sum of kp = {sum:e} N/m"
+    );
 }
 
 #[test]
 fn preview_gains_match_a_backward_integration_of_the_costate() {
-    assert_gains_match(&Vehicle::DEFAULT, &LqrWeights::DEFAULT, PREVIEW_SAMPLES, 0.01);
+    assert_gains_match(
+        &Vehicle::DEFAULT,
+        &LqrWeights::DEFAULT,
+        PREVIEW_SAMPLES,
+        0.01,
+    );
     assert_gains_match(&Vehicle::DEFAULT, &LqrWeights::DEFAULT, 30, 0.02);
     let heavy = Vehicle {
         ms: Vehicle::DEFAULT.ms * 1.2,
@@ -93,7 +101,10 @@ fn the_preview_law_runs_the_designed_gains_and_the_lqr_state_feedback() {
     )
     .unwrap();
     assert_eq!(c.designed_gains(), Some(design.lqr.k));
-    assert_eq!(c.preview_gains().unwrap().as_slice(), design.gains.as_slice());
+    assert_eq!(
+        c.preview_gains().unwrap().as_slice(),
+        design.gains.as_slice()
+    );
 }
 
 /// A deterministic pseudo-random number in [-1, 1).

@@ -1,10 +1,13 @@
-//! `qcar design lqr`: the controller FMU's LQR design, from the command line.
+//! `qcar design lqr` and `qcar design preview`: the controller FMU's LQR and preview designs,
+//! from the command line.
 //!
-//! The same library function the controller runs at initialisation (`fmu_controller::lqr`), so
-//! the gains printed here are the gains the FMU will use for the same parameters.
+//! The same library functions the controller runs at initialisation (`fmu_controller::lqr`,
+//! `fmu_controller::laws::preview`), so the gains printed here are the gains the FMU will use
+//! for the same parameters.
 
 use anyhow::{Context, Result};
-use fmu_controller::lqr::{LqrWeights, Vehicle, design_lqr};
+use fmu_controller::laws::preview::{PREVIEW_SAMPLES, Preview, design_preview};
+use fmu_controller::lqr::{LqrDesign, LqrWeights, Vehicle, design_lqr};
 
 /// Arguments of `qcar design`.
 #[derive(Debug, clap::Args)]
@@ -18,6 +21,21 @@ pub struct Args {
 pub enum Design {
     /// Full-state gains k1..k4 by LQR (cost on zs'', suspension and tire deflection, force).
     Lqr(LqrArgs),
+    /// The preview law: the LQR gains k1..k4 and the feedforward gains on the road ahead.
+    Preview(PreviewArgs),
+}
+
+/// The LQR design's arguments plus the road samples ahead; defaults are the controller FMU's.
+#[derive(Debug, clap::Args)]
+pub struct PreviewArgs {
+    #[command(flatten)]
+    pub lqr: LqrArgs,
+    /// Number of road samples ahead (the FMU's law has 50: zr_ahead_0 .. zr_ahead_49).
+    #[arg(long, default_value_t = PREVIEW_SAMPLES)]
+    pub horizon: usize,
+    /// Spacing of the road samples, s.
+    #[arg(long, default_value_t = Preview::DEFAULT.preview_dt)]
+    pub preview_dt: f64,
 }
 
 /// The design vehicle and weights; defaults are the controller FMU's.
@@ -59,6 +77,7 @@ pub struct LqrArgs {
 pub fn run(args: &Args) -> Result<()> {
     match &args.what {
         Design::Lqr(lqr) => print!("{}", lqr_report(lqr)?),
+        Design::Preview(preview) => print!("{}", preview_report(preview)?),
     }
     Ok(())
 }
@@ -67,6 +86,32 @@ pub fn run(args: &Args) -> Result<()> {
 pub fn lqr_report(args: &LqrArgs) -> Result<String> {
     let (vehicle, weights) = inputs(args);
     let design = design_lqr(&vehicle, &weights).context("LQR design failed")?;
+    Ok(design_text(&vehicle, &weights, &design))
+}
+
+/// The printed preview design: the LQR design's text, then the gain on each road sample ahead.
+pub fn preview_report(args: &PreviewArgs) -> Result<String> {
+    let (vehicle, weights) = inputs(&args.lqr);
+    let design = design_preview(&vehicle, &weights, args.horizon, args.preview_dt)
+        .context("preview design failed")?;
+    let mut out = design_text(&vehicle, &weights, &design.lqr);
+    let ahead = (args.horizon - 1) as f64 * args.preview_dt;
+    out.push_str(&format!(
+        "preview: {} road samples spaced {} s ({ahead:.4} s ahead); \
+         F += preview_confidence * sum_j kp_j*zr_ahead_j:\n",
+        args.horizon, args.preview_dt
+    ));
+    for (j, kp) in design.gains.iter().enumerate() {
+        out.push_str(&format!(
+            "  kp_{j} = {kp:+.6e} N/m   ({:.4} s ahead)\n",
+            j as f64 * args.preview_dt
+        ));
+    }
+    Ok(out)
+}
+
+/// Vehicle, weights, gains with units, closed-loop poles and the Riccati residual.
+fn design_text(vehicle: &Vehicle, weights: &LqrWeights, design: &LqrDesign) -> String {
     let mut out = String::new();
     out.push_str(&format!(
         "vehicle: ms = {} kg, mu = {} kg, ks = {} N/m, bs = {} N.s/m, kt = {} N/m, bt = {} N.s/m\n",
@@ -96,7 +141,7 @@ pub fn lqr_report(args: &LqrArgs) -> Result<String> {
         "Riccati residual (relative): {:.3e}\n",
         design.riccati_residual
     ));
-    Ok(out)
+    out
 }
 
 fn inputs(args: &LqrArgs) -> (Vehicle, LqrWeights) {
