@@ -141,6 +141,7 @@ fn fmi_enumeration_values_are_the_published_ones() {
         (5, Law::Groundhook, "groundhook"),
         (6, Law::Hybrid, "hybrid"),
         (7, Law::Lqr, "lqr"),
+        (8, Law::Preview, "preview"),
     ];
     let mut values: Vec<i32> = Law::ALL.iter().map(|l| l.fmi_value()).collect();
     values.sort_unstable();

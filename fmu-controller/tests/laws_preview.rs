@@ -339,3 +339,53 @@ fn the_cost_falls_with_the_horizon() {
         assert!(j < previous, "horizon {n}: {j:e} >= the law's {previous:e}");
     }
 }
+
+/// Through the FMU's variables: `law = 8`, the road ahead and the confidence as inputs, `F` the
+/// library controller's force for the same inputs.
+#[test]
+fn the_fmu_inputs_reach_the_preview_law() {
+    use fmi_export::instance::Instance;
+    use fmi_export::{Log, Model};
+    use fmu_controller::SuspensionController as M;
+    let vr = |name: &str| M::VARIABLES.iter().find(|v| v.name == name).unwrap().vr;
+    let guid = fmi_export::guid::<M>();
+    let mut fmu = Instance::<M>::new("controller", true, &guid, None, Log::detached())
+        .map_err(|(_, message)| message)
+        .unwrap();
+    fmu.set_integer(&[vr("law")], &[8]).unwrap();
+    fmu.setup_experiment(0.0, None).unwrap();
+    fmu.enter_initialization_mode().unwrap();
+    fmu.exit_initialization_mode().unwrap();
+    let mut ahead = PerSample::default();
+    for (j, zr) in ahead.0.iter_mut().enumerate() {
+        *zr = 0.002 * j as f64;
+    }
+    let names: Vec<String> = (0..PREVIEW_SAMPLES)
+        .map(|j| format!("zr_ahead_{j}"))
+        .collect();
+    let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+    fmu.set_real(&vrs, &ahead.0).unwrap();
+    fmu.set_real(&[vr("preview_confidence"), vr("zs_dot")], &[0.6, 0.1])
+        .unwrap();
+    let mut f = [f64::NAN];
+    fmu.get_real(&[vr("F")], &mut f).unwrap();
+    let mut c = Controller::new(ControllerParams::with_law(Preview::DEFAULT)).unwrap();
+    c.set_measurements(Measurements {
+        zs_dot: 0.1,
+        ..Measurements::default()
+    })
+    .unwrap();
+    c.set_preview_inputs(PreviewInputs {
+        zr_ahead: ahead,
+        confidence: 0.6,
+    })
+    .unwrap();
+    assert_eq!(f[0].to_bits(), c.outputs().f.to_bits());
+    // The road rises 0.002 m per sample ahead: the feedforward acts, beyond the state feedback.
+    let feedback = c.designed_gains().unwrap()[1] * 0.1;
+    assert!(
+        (f[0] - feedback).abs() > 1.0,
+        "F = {} N, feedback {feedback} N",
+        f[0]
+    );
+}
