@@ -1,5 +1,6 @@
 //! Errors of configuring and stepping the controller.
 
+use crate::laws::preview::PreviewError;
 use crate::lqr::LqrError;
 
 /// A parameter set the controller refuses; the controller keeps its previous configuration.
@@ -26,6 +27,9 @@ pub enum ConfigError {
     /// The LQR law was selected but its design failed.
     #[error("parameter set `lqr`: {0}")]
     Lqr(#[from] LqrError),
+    /// The preview law was selected but its design failed.
+    #[error("parameter set `preview`: {0}")]
+    Preview(#[from] PreviewError),
 }
 
 /// A communication step the controller refuses; its memory is unchanged.

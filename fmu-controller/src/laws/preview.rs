@@ -75,6 +75,24 @@ pub struct PreviewDesign {
     pub gains: Vec<f64>,
 }
 
+/// Why no preview design could be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PreviewError {
+    /// The road samples' spacing or count is unusable.
+    #[error("preview parameter `{name}` = {value} must be {requirement}")]
+    OutOfRange {
+        /// Parameter name.
+        name: &'static str,
+        /// Offending value.
+        value: f64,
+        /// What the value must satisfy.
+        requirement: &'static str,
+    },
+    /// The LQR design (the state feedback) failed.
+    #[error(transparent)]
+    Lqr(#[from] LqrError),
+}
+
 /// Designs the preview law for `horizon` road samples spaced `preview_dt` s (see the module
 /// docs): the LQR design of the vehicle and weights, then the preview gains.
 pub fn design_preview(
@@ -82,22 +100,16 @@ pub fn design_preview(
     weights: &LqrWeights,
     horizon: usize,
     preview_dt: f64,
-) -> Result<PreviewDesign, LqrError> {
-    if !preview_dt.is_finite() {
-        return Err(LqrError::NonFinite {
+) -> Result<PreviewDesign, PreviewError> {
+    if !(preview_dt.is_finite() && preview_dt > 0.0) {
+        return Err(PreviewError::OutOfRange {
             name: "preview_dt",
             value: preview_dt,
-        });
-    }
-    if preview_dt <= 0.0 {
-        return Err(LqrError::OutOfRange {
-            name: "preview_dt",
-            value: preview_dt,
-            requirement: "> 0",
+            requirement: "finite and > 0 s",
         });
     }
     if horizon == 0 {
-        return Err(LqrError::OutOfRange {
+        return Err(PreviewError::OutOfRange {
             name: "horizon",
             value: 0.0,
             requirement: ">= 1 sample",
