@@ -32,7 +32,9 @@
 //! ```
 //!
 //! The design is continuous-time so that its state feedback is exactly the `lqr` law's; the
-//! road samples only parametrise the known road. `tests/laws_preview.rs` checks the gains
+//! road samples only parametrise the known road. (The discrete-time alternative, the road as a
+//! shift register of extra states and a discrete Riccati equation, would change the state gains
+//! to the discrete LQR's, and confidence 0 would no longer be the `lqr` law.) `tests/laws_preview.rs` checks the gains
 //! against a backward Runge-Kutta integration of the costate equation (no matrix exponential,
 //! no regrouping), and that preview lowers the LQR cost on a bump, more with a longer horizon.
 
@@ -131,7 +133,7 @@ pub fn design_preview(
     })
 }
 
-/// `h_j`, N/(m): the force per metre of road rise over interval `j`, for `intervals` intervals.
+/// `h_j`, N/m: the force per metre of road rise over interval `j`, for `intervals` intervals.
 fn interval_gains(
     vehicle: &Vehicle,
     weights: &LqrWeights,
