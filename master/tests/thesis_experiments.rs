@@ -9,8 +9,12 @@ use engine::experiment::Experiment;
 use master::cli::thesis::{RUNS, RunDef, experiment};
 use toml::Value;
 
+/// The workspace's `experiments/`, spelled as `qcar thesis` spells it (without `master/..`).
 fn folder() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .join("experiments")
 }
 
 fn table<'a>(value: &'a Value, path: &[&str]) -> Option<&'a Value> {
