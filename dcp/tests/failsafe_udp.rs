@@ -3,11 +3,13 @@
 //! last packet, and after 100 ms goes to ERROR_HANDLING and stops stepping.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod support;
+
 use std::net::UdpSocket;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use dcp::dcpx::{Causality, Resolution, SlaveDescription, Uuid, Variable};
+use dcp::dcpx::{SlaveDescription, Uuid};
 use dcp::master::{MasterConfig, Session};
 use dcp::slave::server::{Ended, Server};
 use dcp::slave::{FailSafe, Model, Slave, SlaveStats};
@@ -39,33 +41,7 @@ impl Model for Echo {
 }
 
 fn description(port: u16) -> SlaveDescription {
-    let var = |name: &str, vr, causality| Variable {
-        name: name.into(),
-        value_reference: vr,
-        description: None,
-        causality,
-        data_type: DataType::Float64,
-        start: Some("0".into()),
-        unit: Some("N".into()),
-    };
-    SlaveDescription {
-        name: "echo".into(),
-        uuid: Uuid([7; 16]),
-        soft_real_time: true,
-        non_real_time: true,
-        resolutions: vec![Resolution {
-            numerator: 1,
-            denominator: 1000,
-            fixed: false,
-            recommended: true,
-        }],
-        control: Some(("127.0.0.1".into(), port)),
-        variables: vec![
-            var("F", 1, Causality::Input),
-            var("F_applied", 2, Causality::Output),
-        ],
-        ..SlaveDescription::default()
-    }
+    support::echo::description("echo", Uuid([7; 16]), "F_applied", port)
 }
 
 #[test]

@@ -26,7 +26,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use dcp::constants::pdu_type;
-use dcp::dcpx::{Causality, Resolution, SlaveDescription, Uuid, Variable};
+use dcp::dcpx::{SlaveDescription, Uuid};
 use dcp::master::{INPUTS, MasterConfig, MasterError, MasterStats, OUTPUTS, Session};
 use dcp::pdu::Pdu;
 use dcp::slave::server::{Ended, Server};
@@ -64,33 +64,7 @@ impl Model for Filter {
 const UUID: Uuid = Uuid([9; 16]);
 
 fn description(port: u16) -> SlaveDescription {
-    let var = |name: &str, vr, causality| Variable {
-        name: name.into(),
-        value_reference: vr,
-        description: None,
-        causality,
-        data_type: DataType::Float64,
-        start: Some("0".into()),
-        unit: Some("N".into()),
-    };
-    SlaveDescription {
-        name: "filter".into(),
-        uuid: UUID,
-        soft_real_time: true,
-        non_real_time: true,
-        resolutions: vec![Resolution {
-            numerator: 1,
-            denominator: 1000,
-            fixed: false,
-            recommended: true,
-        }],
-        control: Some(("127.0.0.1".into(), port)),
-        variables: vec![
-            var("F", 1, Causality::Input),
-            var("y", 2, Causality::Output),
-        ],
-        ..SlaveDescription::default()
-    }
+    support::echo::description("filter", UUID, "y", port)
 }
 
 /// A slave serving one session on a free port; its end and counts come back on join.
