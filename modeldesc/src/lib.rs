@@ -49,6 +49,7 @@
 //! ```
 
 mod error;
+pub mod fmi3;
 pub mod lexical;
 pub mod read;
 pub mod types;

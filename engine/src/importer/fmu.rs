@@ -44,6 +44,8 @@ pub struct Fmu {
     unpacked: Arc<Unpacked>,
     description: ModelDescription,
     problems: Vec<Problem>,
+    /// For an FMI 3.0 FMU: what the FMI 3 importer needs beyond the lowered `description`.
+    fmi3: Option<Arc<modeldesc::fmi3::Fmi3Description>>,
 }
 
 impl Fmu {
@@ -62,16 +64,26 @@ impl Fmu {
             fs::read_to_string(&xml_path).map_err(|source| ImportError::io(&xml_path, source))?;
         // Some tools write a UTF-8 byte order mark; it is not part of the document.
         let xml = xml.strip_prefix('\u{feff}').unwrap_or(&xml);
-        let description = modeldesc::read(xml).map_err(|error| ImportError::ModelDescription {
+        let unreadable = |error: modeldesc::ReadError| ImportError::ModelDescription {
             path: xml_path_for(path),
             message: error.to_string(),
-        })?;
-        let problems = modeldesc::validate(&description);
+        };
+        let is_fmi3 = modeldesc::fmi3::fmi_version(xml).is_some_and(|v| v.starts_with("3."));
+        let (description, problems, fmi3) = if is_fmi3 {
+            let fmi3 = modeldesc::fmi3::read(xml).map_err(unreadable)?;
+            let problems = modeldesc::fmi3::validate(&fmi3);
+            (fmi3.model.clone(), problems, Some(Arc::new(fmi3)))
+        } else {
+            let description = modeldesc::read(xml).map_err(unreadable)?;
+            let problems = modeldesc::validate(&description);
+            (description, problems, None)
+        };
         Ok(Self {
             source: path.to_path_buf(),
             unpacked: Arc::new(unpacked),
             description,
             problems,
+            fmi3,
         })
     }
 
@@ -85,8 +97,15 @@ impl Fmu {
         self.unpacked.root()
     }
 
+    /// The model description; for an FMI 3.0 FMU lowered into the FMI 2.0 types (see
+    /// [`modeldesc::fmi3`]).
     pub fn description(&self) -> &ModelDescription {
         &self.description
+    }
+
+    /// For an FMI 3.0 FMU, its FMI 3 description (exact types, arrays, capabilities).
+    pub fn fmi3(&self) -> Option<&modeldesc::fmi3::Fmi3Description> {
+        self.fmi3.as_deref()
     }
 
     /// Everything validation found, errors and warnings.
