@@ -5,7 +5,8 @@
 //! are the standard's (`fmi2Status`, `fmi2GetRealTYPE`, ...), so a header and its module can
 //! be read side by side. No dependencies, no logic beyond naming the status values.
 //!
-//! One module per version of the standard: [`fmi2`] for FMI 2.0 (FMI 3.0 will be `fmi3`
-//! beside it).
+//! One module per version of the standard: [`fmi2`] for FMI 2.0, [`fmi3`] for FMI 3.0
+//! (Co-Simulation).
 
 pub mod fmi2;
+pub mod fmi3;
