@@ -118,8 +118,8 @@ impl FmuLoader for Loader {
             .open(self.path_for(instance, path))
             .map_err(|e| e.to_string())?;
         let instance = fmu
-            .instantiate(instance, &self.options)
+            .instantiate_participant(instance, &self.options)
             .map_err(|e| e.to_string())?;
-        Ok(Box::new(instance))
+        Ok(instance)
     }
 }

@@ -66,7 +66,7 @@ fn every_reference_fmu_but_clocks_reads_and_validates_without_errors() {
     assert_eq!(
         all,
         [
-            "BouncingBall: error [dependencies] variable \"der(v)\": Derivatives entry 5 depends \
+            "BouncingBall: error [dependencies] variable \"der(v)\": Derivatives entry 6 depends \
           on \"g\", which is not an input, a state or the independent variable"
         ]
     );

@@ -15,7 +15,7 @@ use super::library::{Capabilities, Fmi2Library};
 use super::ports;
 use super::process_slot::ProcessSlot;
 use super::uri::file_uri;
-use crate::participant::Port;
+use crate::participant::{Participant, Port};
 
 /// The platform folder under `binaries/` for the platform this master was built for.
 pub const PLATFORM: &str = platform();
@@ -163,6 +163,11 @@ impl Fmu {
 
     /// The `<CoSimulation>` element, or an error naming the FMU.
     pub fn co_simulation(&self) -> Result<&CoSimulation, ImportError> {
+        if self.fmi3.is_some() {
+            // An FMI 3 FMU without Co-Simulation says why in its findings (Clocks, Scheduled
+            // Execution, Model Exchange only).
+            self.check()?;
+        }
         self.description
             .co_simulation
             .as_ref()
@@ -185,8 +190,12 @@ impl Fmu {
         found
     }
 
-    /// `binaries/<platform>/<modelIdentifier>.<ext>` for this platform, if it is there.
+    /// `binaries/<platform>/<modelIdentifier>.<ext>` for this platform, if it is there (for FMI
+    /// 3.0, `binaries/<platform tuple>/`).
     pub fn binary_path(&self) -> Result<PathBuf, ImportError> {
+        if let Some(cs) = self.fmi3.as_ref().and_then(|d| d.co_simulation.as_ref()) {
+            return super::fmi3::binary_path(self, cs);
+        }
         let identifier = &self.co_simulation()?.model_identifier;
         let relative = Path::new("binaries")
             .join(PLATFORM)
@@ -208,12 +217,60 @@ impl Fmu {
         ports::ports(&self.description)
     }
 
-    /// Loads the binary and instantiates it for Co-Simulation under `instance_name`.
+    /// Names the binary inside the .fmu the user gave, not inside our temporary folder, in a
+    /// loading error.
+    pub(super) fn shown(&self, binary: &Path, error: ImportError) -> ImportError {
+        let inside = binary.strip_prefix(self.root()).unwrap_or(binary);
+        let shown = self.source().join(inside);
+        match error {
+            ImportError::MissingFunction {
+                function, reason, ..
+            } => ImportError::MissingFunction {
+                library: shown,
+                function,
+                reason,
+            },
+            ImportError::Load { source, .. } => ImportError::Load {
+                path: shown,
+                source,
+            },
+            other => other,
+        }
+    }
+
+    /// What an instance keeps alive: the unpacked folder with its library and resources.
+    pub(super) fn keep_alive(&self) -> Arc<dyn std::any::Any + Send + Sync> {
+        self.unpacked.clone()
+    }
+
+    /// Instantiates the FMU, FMI 2.0 or 3.0, as a participant.
+    pub fn instantiate_participant(
+        &self,
+        instance_name: &str,
+        options: &InstanceOptions,
+    ) -> Result<Box<dyn Participant>, ImportError> {
+        match &self.fmi3 {
+            Some(fmi3) => {
+                let instance = super::fmi3::instantiate(self, fmi3, instance_name, options)?;
+                Ok(Box::new(instance))
+            }
+            None => Ok(Box::new(self.instantiate(instance_name, options)?)),
+        }
+    }
+
+    /// Loads the binary and instantiates it for Co-Simulation under `instance_name` (FMI 2.0;
+    /// [`Fmu::instantiate_participant`] takes either version).
     pub fn instantiate(
         &self,
         instance_name: &str,
         options: &InstanceOptions,
     ) -> Result<FmuInstance, ImportError> {
+        if self.fmi3.is_some() {
+            return Err(ImportError::ModelDescription {
+                path: xml_path_for(&self.source),
+                message: "an FMI 3.0 FMU: instantiate it with instantiate_participant".to_owned(),
+            });
+        }
         self.check()?;
         let cs = self.co_simulation()?;
         let binary = self.binary_path()?;
@@ -226,25 +283,8 @@ impl Fmu {
                     })?,
             ),
         };
-        let library = Fmi2Library::load(&binary, capabilities(cs)).map_err(|error| {
-            // Name the binary inside the .fmu the user gave, not inside our temporary folder.
-            let inside = binary.strip_prefix(self.root()).unwrap_or(&binary);
-            let shown = self.source().join(inside);
-            match error {
-                ImportError::MissingFunction {
-                    function, reason, ..
-                } => ImportError::MissingFunction {
-                    library: shown,
-                    function,
-                    reason,
-                },
-                ImportError::Load { source, .. } => ImportError::Load {
-                    path: shown,
-                    source,
-                },
-                other => other,
-            }
-        })?;
+        let library = Fmi2Library::load(&binary, capabilities(cs))
+            .map_err(|error| self.shown(&binary, error))?;
         let resources = std::path::absolute(self.root().join("resources"))
             .map_err(|source| ImportError::io(self.root(), source))?;
         let spec = InstanceSpec {

@@ -34,6 +34,9 @@ pub struct InstanceOptions {
     pub tolerance: Option<f64>,
     /// Where the instance's messages go.
     pub sink: Arc<dyn MessageSink>,
+    /// FMI 3: instantiate with eventModeUsed when the FMU has hasEventMode, and handle its
+    /// events in Event Mode; otherwise the FMU handles them inside fmi3DoStep.
+    pub event_mode: bool,
 }
 
 impl Default for InstanceOptions {
@@ -43,6 +46,7 @@ impl Default for InstanceOptions {
             visible: false,
             tolerance: None,
             sink: Arc::new(StderrSink),
+            event_mode: false,
         }
     }
 }
@@ -53,6 +57,7 @@ impl std::fmt::Debug for InstanceOptions {
             .field("logging_on", &self.logging_on)
             .field("visible", &self.visible)
             .field("tolerance", &self.tolerance)
+            .field("event_mode", &self.event_mode)
             .finish_non_exhaustive()
     }
 }

@@ -146,6 +146,12 @@ impl LogEnvironment {
         self.take_since(0)
     }
 
+    /// Records a message the FMU sent through a callback other than the C shim's (FMI 3's
+    /// logMessage, whose message needs no formatting). FMI 3 statuses have FMI 2's values.
+    pub fn record_foreign(&self, status: fmi2Status, category: &str, message: &str) {
+        self.record(status, category, message);
+    }
+
     fn record(&self, status: fmi2Status, category: &str, message: &str) {
         let entry = LogMessage {
             instance: &self.instance,

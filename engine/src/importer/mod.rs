@@ -30,6 +30,7 @@ pub mod archive;
 mod deferred;
 pub mod error;
 pub mod findings;
+pub mod fmi3;
 pub mod fmu;
 mod foreign_box;
 pub mod instance;

@@ -98,11 +98,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let instance_name = name.clone();
     let mut factory: ModelFactory = Box::new(move || {
         let mut instance = fmu_for_runs
-            .instantiate(&instance_name, &options)
+            .instantiate_participant(&instance_name, &options)
             .map_err(|e| e.to_string())?;
-        super::simulate::apply_start_values(&mut instance, &instance_name, &pairs)
+        super::simulate::apply_start_values(&mut *instance, &instance_name, &pairs)
             .map_err(|e| format!("{e:#}"))?;
-        Ok(Box::new(FmuModel::new(Box::new(instance), bindings.clone())) as Box<dyn Model>)
+        Ok(Box::new(FmuModel::new(instance, bindings.clone())) as Box<dyn Model>)
     });
     // Fail now, not at the first STC_initialize, if the FMU or its start values are wrong.
     factory().map_err(anyhow::Error::msg)?.stop();

@@ -71,6 +71,10 @@ pub struct Args {
     /// run impossible is refused, the rest is a warning).
     #[arg(long)]
     pub strict: bool,
+    /// FMI 3: handle events in Event Mode (eventModeUsed) if the FMU has hasEventMode, as
+    /// fmpy's use_event_mode; by default the FMU handles them inside fmi3DoStep.
+    #[arg(long)]
+    pub use_event_mode: bool,
 }
 
 /// What a finished run did.
@@ -137,6 +141,7 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let options = InstanceOptions {
         logging_on: args.debug_logging,
         tolerance: args.relative_tolerance,
+        event_mode: args.use_event_mode,
         ..InstanceOptions::default()
     };
     let loader = Loader::new(options.clone()).strict(args.strict);
@@ -144,11 +149,11 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let md = fmu.description();
     let grid = Grid::new(args, md)?;
     let name = fmu.co_simulation()?.model_identifier.clone();
-    let mut instance = fmu.instantiate(&name, &options)?;
-    let recorded = recorded_variables(&instance, &args.output_variables)?;
-    apply_start_values(&mut instance, &name, &args.start_values)?;
+    let mut instance = fmu.instantiate_participant(&name, &options)?;
+    let recorded = recorded_variables(&*instance, &args.output_variables)?;
+    apply_start_values(&mut *instance, &name, &args.start_values)?;
     let mut system = System::new();
-    system.add(Box::new(instance))?;
+    system.add(instance)?;
     if let Some(path) = &args.input_file {
         let source = input_source(&system, md, &name, path)?;
         let signals: Vec<String> = source.ports().iter().map(|p| p.name.clone()).collect();

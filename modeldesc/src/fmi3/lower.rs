@@ -30,8 +30,18 @@ pub(super) struct Lowered {
     pub problems: Vec<Problem>,
 }
 
-/// The lowered 1-based indices of one FMI 3 variable's elements.
+/// The lowered 1-based indices of one FMI 3 variable's elements: first and count.
 type Span = (u32, u32);
+
+/// One lowered scalar's place: its own value reference, position and the array's size.
+struct Element {
+    value_reference: u32,
+    offset: usize,
+    count: usize,
+}
+
+/// Per FMI 3 value reference: the span of the variable, then those of its aliases.
+type Spans = HashMap<u32, Vec<Span>>;
 
 pub(super) fn lower(raw: &[RawVariable], unknowns: &[RawUnknown]) -> Lowered {
     let mut problems = Vec::new();
@@ -41,7 +51,8 @@ pub(super) fn lower(raw: &[RawVariable], unknowns: &[RawUnknown]) -> Lowered {
         .map(|v| v.value_reference)
         .max()
         .map_or(0, |m| m.saturating_add(1));
-    let mut spans: HashMap<u32, Span> = HashMap::new();
+    let mut spans: Spans = HashMap::new();
+    let mut calculated_aliases = Vec::new();
     let mut scalars = Vec::new();
     let mut elements = Vec::new();
     for (variable, declared) in raw.iter().zip(&variables) {
@@ -49,36 +60,51 @@ pub(super) fn lower(raw: &[RawVariable], unknowns: &[RawUnknown]) -> Lowered {
             continue;
         }
         let count = usize::try_from(declared.size()).unwrap_or(0);
-        let first = u32::try_from(scalars.len() + 1).unwrap_or(u32::MAX);
-        for offset in 0..count {
-            let value_reference = if declared.dimensions.is_empty() {
-                variable.value_reference
-            } else {
-                let vr = next_synthetic;
-                next_synthetic = next_synthetic.saturating_add(1);
-                vr
-            };
-            let name = element_name(&variable.name, &declared.dimensions, offset);
-            scalars.push(scalar(
-                variable,
-                declared.kind,
-                name,
-                value_reference,
-                offset,
-                count,
-                &mut problems,
-            ));
-            elements.push(ElementRef {
-                value_reference: variable.value_reference,
-                kind: declared.kind,
-                offset,
-                count,
-            });
+        let aliases = variable
+            .aliases
+            .iter()
+            .map(|(name, description, unit)| (name.as_str(), Some((description, unit))));
+        for (base, alias) in std::iter::once((variable.name.as_str(), None)).chain(aliases) {
+            let first = u32::try_from(scalars.len() + 1).unwrap_or(u32::MAX);
+            for offset in 0..count {
+                let value_reference = if declared.dimensions.is_empty() {
+                    variable.value_reference
+                } else {
+                    let vr = next_synthetic;
+                    next_synthetic = next_synthetic.saturating_add(1);
+                    vr
+                };
+                let name = element_name(base, &declared.dimensions, offset);
+                let at = Element {
+                    value_reference,
+                    offset,
+                    count,
+                };
+                let mut lowered = scalar(variable, declared.kind, name, at, &mut problems);
+                if let Some((description, unit)) = alias {
+                    alias_of(&mut lowered);
+                    if lowered.causality == Some(Causality::Output) {
+                        calculated_aliases.push(u32::try_from(scalars.len() + 1).unwrap_or(0));
+                    }
+                    lowered.description.clone_from(description);
+                    if let VariableKind::Real(real) = &mut lowered.kind {
+                        real.display_unit.clone_from(unit);
+                    }
+                }
+                scalars.push(lowered);
+                elements.push(ElementRef {
+                    value_reference: variable.value_reference,
+                    kind: declared.kind,
+                    offset,
+                    count,
+                });
+            }
+            let span = (first, u32::try_from(count).unwrap_or(0));
+            spans
+                .entry(variable.value_reference)
+                .or_default()
+                .push(span);
         }
-        spans.insert(
-            variable.value_reference,
-            (first, u32::try_from(count).unwrap_or(0)),
-        );
     }
     link_derivatives(raw, &spans, &mut scalars);
     let clocks: Vec<u32> = variables
@@ -92,7 +118,17 @@ pub(super) fn lower(raw: &[RawVariable], unknowns: &[RawUnknown]) -> Lowered {
         .filter(|u| !clocks.contains(&u.value_reference))
         .cloned()
         .collect();
-    let structure = structure(&unknowns, &spans, &mut problems);
+    let mut structure = structure(&unknowns, &spans, &mut problems);
+    // A calculated output alias is an initial unknown in the FMI 2 sense.
+    for index in calculated_aliases {
+        if !structure.initial_unknowns.iter().any(|u| u.index == index) {
+            structure.initial_unknowns.push(Unknown {
+                index,
+                ..Unknown::default()
+            });
+        }
+    }
+    structure.initial_unknowns.sort_by_key(|u| u.index);
     Lowered {
         variables,
         scalars,
@@ -140,6 +176,21 @@ fn declared(raw: &[RawVariable], problems: &mut Vec<Problem>) -> Vec<Fmi3Variabl
         .collect()
 }
 
+/// An alias carries the variable's value, not a start of its own: FMI 2 (whose rules the
+/// lowered description is checked by) lets only one of a set of aliases be other than
+/// calculated.
+fn alias_of(lowered: &mut ScalarVariable) {
+    if matches!(
+        lowered.causality,
+        Some(Causality::Output | Causality::Local) | None
+    ) {
+        lowered.initial = Some(crate::Initial::Calculated);
+        if let VariableKind::Real(real) = &mut lowered.kind {
+            real.start = None;
+        }
+    }
+}
+
 /// `y` for a scalar; `y[2]`, `A[1,3]` (1-based, row-major) for array elements.
 fn element_name(name: &str, dimensions: &[u64], offset: usize) -> String {
     if dimensions.is_empty() {
@@ -175,11 +226,14 @@ fn scalar(
     variable: &RawVariable,
     kind: Fmi3Type,
     name: String,
-    value_reference: u32,
-    offset: usize,
-    count: usize,
+    at: Element,
     problems: &mut Vec<Problem>,
 ) -> ScalarVariable {
+    let Element {
+        value_reference,
+        offset,
+        count,
+    } = at;
     let start = variable.start.as_ref().and_then(|s| {
         if s.len() == count {
             s.get(offset)
@@ -282,24 +336,23 @@ fn narrow(
 
 /// FMI 3's `derivative` names the state's value reference; the shared types want the state's
 /// 1-based index, element by element for arrays.
-fn link_derivatives(
-    raw: &[RawVariable],
-    spans: &HashMap<u32, Span>,
-    scalars: &mut [ScalarVariable],
-) {
+fn link_derivatives(raw: &[RawVariable], spans: &Spans, scalars: &mut [ScalarVariable]) {
     for variable in raw {
-        let (Some(state), Some(&(first, count))) =
-            (variable.derivative, spans.get(&variable.value_reference))
+        let (Some(state), Some(own)) = (variable.derivative, spans.get(&variable.value_reference))
         else {
             continue;
         };
-        let Some(&(state_first, state_count)) = spans.get(&state) else {
+        let Some(&(state_first, state_count)) = spans.get(&state).and_then(|s| s.first()) else {
             continue;
         };
-        for element in 0..count.min(state_count) {
-            let position = (first + element - 1) as usize;
-            if let Some(VariableKind::Real(real)) = scalars.get_mut(position).map(|s| &mut s.kind) {
-                real.derivative = Some(state_first + element);
+        for &(first, count) in own {
+            for element in 0..count.min(state_count) {
+                let position = (first + element - 1) as usize;
+                if let Some(VariableKind::Real(real)) =
+                    scalars.get_mut(position).map(|s| &mut s.kind)
+                {
+                    real.derivative = Some(state_first + element);
+                }
             }
         }
     }
@@ -307,7 +360,7 @@ fn link_derivatives(
 
 fn structure(
     unknowns: &[RawUnknown],
-    spans: &HashMap<u32, Span>,
+    spans: &Spans,
     problems: &mut Vec<Problem>,
 ) -> ModelStructure {
     let mut out = ModelStructure::default();
@@ -318,7 +371,7 @@ fn structure(
             "InitialUnknown" => &mut out.initial_unknowns,
             _ => continue,
         };
-        let Some(&(first, count)) = spans.get(&unknown.value_reference) else {
+        let Some(own) = spans.get(&unknown.value_reference) else {
             problems.push(Problem::error(
                 Rule::StructureIndex,
                 format!(
@@ -329,12 +382,14 @@ fn structure(
             continue;
         };
         let (dependencies, kinds) = dependencies(unknown, spans);
-        for index in first..first + count {
-            list.push(Unknown {
-                index,
-                dependencies: dependencies.clone(),
-                dependencies_kind: kinds.clone(),
-            });
+        for &(first, count) in own {
+            for index in first..first + count {
+                list.push(Unknown {
+                    index,
+                    dependencies: dependencies.clone(),
+                    dependencies_kind: kinds.clone(),
+                });
+            }
         }
     }
     for list in [
@@ -349,7 +404,7 @@ fn structure(
 
 fn dependencies(
     unknown: &RawUnknown,
-    spans: &HashMap<u32, Span>,
+    spans: &Spans,
 ) -> (Option<Vec<u32>>, Option<Vec<DependenciesKind>>) {
     let Some(references) = &unknown.dependencies else {
         return (None, None);
@@ -357,7 +412,7 @@ fn dependencies(
     let mut indices = Vec::new();
     let mut kinds = Vec::new();
     for (position, vr) in references.iter().enumerate() {
-        let Some(&(first, count)) = spans.get(vr) else {
+        let Some(&(first, count)) = spans.get(vr).and_then(|s| s.first()) else {
             continue;
         };
         let kind = unknown

@@ -47,6 +47,8 @@ pub(super) struct RawVariable {
     pub derivative: Option<u32>,
     pub reinit: Option<bool>,
     pub dimensions: Vec<Dimension>,
+    /// `<Alias>` children: name, description, displayUnit.
+    pub aliases: Vec<(String, Option<String>, Option<String>)>,
 }
 
 /// A type definition as written.
@@ -377,6 +379,15 @@ fn variable(element: &Element) -> Result<RawVariable, ReadError> {
         derivative: reference(element, "derivative")?,
         reinit: flag(element, "reinit")?,
         dimensions,
+        aliases: children(element, "Alias")
+            .map(|a| {
+                Ok((
+                    required(a, "name")?,
+                    text(a, "description"),
+                    text(a, "displayUnit"),
+                ))
+            })
+            .collect::<Result<_, ReadError>>()?,
     })
 }
 
