@@ -45,13 +45,24 @@ fn fmi2_and_fmi3_fmus_exchange_values_of_every_shared_type() {
         }
         for source in ["dahlquist2.x", "dahlquist3.x"] {
             let got = real(row, source);
-            assert!((got - x).abs() <= 1e-12 * x, "{source} at n = {n}: {got} against {x}");
+            assert!(
+                (got - x).abs() <= 1e-12 * x,
+                "{source} at n = {n}: {got} against {x}"
+            );
         }
         let fmi2_x = real(row, "dahlquist2.x");
-        assert_eq!(real(row, "feed3.Float64_continuous_output"), fmi2_x, "n = {n}");
+        assert_eq!(
+            real(row, "feed3.Float64_continuous_output"),
+            fmi2_x,
+            "n = {n}"
+        );
         #[allow(clippy::cast_possible_truncation)]
         let rounded = f64::from(fmi2_x as f32);
-        assert_eq!(real(row, "feed3.Float32_continuous_output"), rounded, "n = {n}");
+        assert_eq!(
+            real(row, "feed3.Float32_continuous_output"),
+            rounded,
+            "n = {n}"
+        );
         assert_eq!(
             real(row, "feed2.Float64_continuous_output"),
             real(row, "dahlquist3.x"),

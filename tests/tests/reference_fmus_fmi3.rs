@@ -144,7 +144,10 @@ fn every_fmi3_reference_fmu_runs_as_in_fmpy() {
         assert_eq!(compared, expected, "{name}: columns compared");
         match name {
             "Stair" => {
-                assert!(stderr.contains("ended the simulation at t = 9 s"), "{stderr}");
+                assert!(
+                    stderr.contains("ended the simulation at t = 9 s"),
+                    "{stderr}"
+                );
                 assert_eq!(columns(&ours).unwrap().0.last(), Some(&9.0));
             }
             "Feedthrough" => {
@@ -193,7 +196,14 @@ fn event_mode_runs_as_in_fmpy() {
         let ours = dir.path().join(format!("{name}_qcar.csv"));
         let theirs = dir.path().join(format!("{name}_fmpy.csv"));
         qcar_simulate(&fmu, stop, interval, &["--use-event-mode"], &ours);
-        fmpy("reference_fmpy.py", &fmu, stop, interval, &theirs, &["--use-event-mode"]);
+        fmpy(
+            "reference_fmpy.py",
+            &fmu,
+            stop,
+            interval,
+            &theirs,
+            &["--use-event-mode"],
+        );
         let compared = same_rows(&ours, &theirs).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(compared, expected, "{name}");
     }
@@ -201,8 +211,18 @@ fn event_mode_runs_as_in_fmpy() {
     let ours = dir.path().join("Stair_qcar.csv");
     let theirs = dir.path().join("Stair_fmpy.csv");
     let stderr = qcar_simulate(&fmu, 10.0, 0.2, &["--use-event-mode"], &ours);
-    assert!(stderr.contains("ended the simulation at t = 9 s"), "{stderr}");
-    fmpy("reference_fmpy.py", &fmu, 10.0, 0.2, &theirs, &["--use-event-mode"]);
+    assert!(
+        stderr.contains("ended the simulation at t = 9 s"),
+        "{stderr}"
+    );
+    fmpy(
+        "reference_fmpy.py",
+        &fmu,
+        10.0,
+        0.2,
+        &theirs,
+        &["--use-event-mode"],
+    );
     let (our_time, our_values) = columns(&ours).unwrap();
     let (fmpy_time, fmpy_values) = columns(&theirs).unwrap();
     assert_eq!(our_time.len(), 46);
@@ -227,5 +247,8 @@ fn clocks_is_refused_naming_its_clocks() {
         ),
         "{stderr}"
     );
-    assert!(stderr.contains("offers only Scheduled Execution"), "{stderr}");
+    assert!(
+        stderr.contains("offers only Scheduled Execution"),
+        "{stderr}"
+    );
 }

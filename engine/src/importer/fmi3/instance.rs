@@ -68,6 +68,9 @@ pub struct Fmi3Instance {
     may_restore: bool,
     tolerance: Option<f64>,
     initialized: bool,
+    /// Between fmi3EnterInitializationMode and fmi3ExitInitializationMode, where fmi3Terminate
+    /// is not allowed (a failed initialisation is only freed).
+    initializing: bool,
     event_mode: bool,
     deferred: DeferredInputs,
     ports: Vec<Port>,
@@ -184,6 +187,7 @@ impl Fmi3Instance {
             may_restore: false,
             tolerance: options.tolerance,
             initialized: false,
+            initializing: false,
             event_mode: spec.event_mode,
             deferred: DeferredInputs::new(&spec.ports),
             ports: spec.ports,
@@ -647,11 +651,13 @@ impl Participant for Fmi3Instance {
         };
         self.check(status, "fmi3EnterInitializationMode")?;
         self.initialized = true;
+        self.initializing = true;
         self.set_deferred_inputs()?;
         self.guard("fmi3ExitInitializationMode", false)?;
         // SAFETY: as above.
         let status = unsafe { (self.api.exit_initialization_mode)(self.instance) };
         self.check(status, "fmi3ExitInitializationMode")?;
+        self.initializing = false;
         // With eventModeUsed the FMU is now in Event Mode.
         if self.event_mode && self.update_discrete_states()? {
             return Err(self.other("the FMU asked to terminate during initialisation".to_owned()));
@@ -788,7 +794,7 @@ impl Participant for Fmi3Instance {
     }
 
     fn terminate(&mut self) -> Result<(), ParticipantError> {
-        if self.health != Health::Fine {
+        if self.health != Health::Fine || self.initializing {
             return Ok(());
         }
         self.mark = self.log.mark();
