@@ -9,15 +9,18 @@
 //!     <Float32 name="u" valueReference="1" causality="input" start="0"/>
 //!     <Int64 name="y" valueReference="2" causality="output"><Dimension start="2"/></Int64>
 //!   </ModelVariables>
-//!   <ModelStructure><Output valueReference="2" dependencies="1"/></ModelStructure>
+//!   <ModelStructure>
+//!     <Output valueReference="2" dependencies="1"/>
+//!     <InitialUnknown valueReference="2" dependencies="1"/>
+//!   </ModelStructure>
 //! </fmiModelDescription>"#;
 //! assert_eq!(modeldesc::fmi3::fmi_version(xml).as_deref(), Some("3.0"));
 //! let d = modeldesc::fmi3::read(xml).unwrap();
 //! let names: Vec<&str> = d.model.model_variables.iter().map(|v| v.name.as_str()).collect();
 //! assert_eq!(names, ["u", "y[1]", "y[2]"]);
 //! assert_eq!(d.model.model_structure.outputs[1].dependencies, Some(vec![1]));
-//! assert!(d.co_simulation.unwrap().has_event_mode);
-//! assert!(modeldesc::fmi3::validate(&d).is_empty());
+//! assert!(d.co_simulation.as_ref().is_some_and(|cs| cs.has_event_mode));
+//! assert_eq!(modeldesc::fmi3::validate(&d), vec![]);
 //! ```
 
 mod lower;
