@@ -38,6 +38,10 @@ enum Command {
     DcpSlave(cli::dcp_slave::Args),
     /// The road map and the V2I service: import, export, show, serve, demo.
     Map(cli::map::Args),
+    /// A design study: many runs with parameters varied, one row of metrics each.
+    Sweep(cli::sweep::Args),
+    /// Merge the shards of a `sweep --shard I/N` into the table of the whole study.
+    SweepMerge(cli::sweep::merge::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -80,6 +84,8 @@ fn main() -> std::process::ExitCode {
         Command::ExportSsp(args) => cli::export_ssp::run(args),
         Command::DcpSlave(args) => cli::dcp_slave::run(args),
         Command::Map(args) => cli::map::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
+        Command::SweepMerge(args) => cli::sweep::merge::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),

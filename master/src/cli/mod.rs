@@ -13,6 +13,7 @@ pub mod output_folder;
 pub mod plot;
 pub mod run;
 pub mod simulate;
+pub mod sweep;
 pub mod thesis;
 pub mod validate;
 
