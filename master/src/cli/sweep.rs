@@ -155,9 +155,9 @@ fn without(mine: &[usize], done: &[usize]) -> Vec<usize> {
 }
 
 fn say_plan(args: &Args, plan: &Plan, mine: usize, skipped: usize) {
-    let shard = args
-        .shard
-        .map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count));
+    let shard = args.shard.map_or(String::new(), |s| {
+        format!(", shard {}/{}", s.index, s.count)
+    });
     let skipped = if skipped > 0 {
         format!(", {skipped} already in {} (skipped)", args.output.display())
     } else {

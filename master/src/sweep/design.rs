@@ -11,7 +11,9 @@ use rand_chacha::ChaCha8Rng;
 use super::spec::{Axis, SpecError, Value};
 
 /// How the runs are chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Design {
     /// Every combination of the axes' values, the first axis slowest.
@@ -48,7 +50,10 @@ pub fn points(
 }
 
 fn grid(axes: &[Axis]) -> Result<Vec<Vec<Value>>, SpecError> {
-    let values: Vec<Vec<Value>> = axes.iter().map(Axis::grid_values).collect::<Result<_, _>>()?;
+    let values: Vec<Vec<Value>> = axes
+        .iter()
+        .map(Axis::grid_values)
+        .collect::<Result<_, _>>()?;
     let mut rows: Vec<Vec<Value>> = vec![Vec::new()];
     for axis in &values {
         rows = rows

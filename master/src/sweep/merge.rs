@@ -56,7 +56,9 @@ pub fn merge(folders: &[PathBuf], out: &Path) -> Result<Merged, MergeError> {
     for folder in folders {
         let shown = folder.display().to_string();
         let study = plan::read_study(folder)?.ok_or_else(|| MergeError::NoStudy(shown.clone()))?;
-        let shard = study.shard.ok_or_else(|| MergeError::NotAShard(shown.clone()))?;
+        let shard = study
+            .shard
+            .ok_or_else(|| MergeError::NotAShard(shown.clone()))?;
         if let Some((first, first_shard)) = studies.first() {
             let as_first = StudyFile {
                 shard: Some(*first_shard),

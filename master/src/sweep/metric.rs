@@ -124,6 +124,10 @@ mod tests {
         let names = ["wk_rms".to_owned(), "peak_travel_m".to_owned()];
         let chosen: Vec<&str> = select(&names).unwrap().iter().map(|m| m.column).collect();
         assert_eq!(chosen, ["wk_rms_m_s2", "peak_travel_m"]);
-        assert!(select(&["comfort".to_owned()]).unwrap_err().contains("wk_rms_m_s2"));
+        assert!(
+            select(&["comfort".to_owned()])
+                .unwrap_err()
+                .contains("wk_rms_m_s2")
+        );
     }
 }

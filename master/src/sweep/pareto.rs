@@ -18,9 +18,7 @@ pub fn front(points: &[(f64, f64)]) -> Vec<usize> {
         let (x, y) = points[i];
         // Sorted by x then y: a point is beaten iff an earlier one has a y at most its own
         // (an equal point is kept, it beats nothing).
-        let equal_to_last = on
-            .last()
-            .is_some_and(|&j: &usize| points[j] == (x, y));
+        let equal_to_last = on.last().is_some_and(|&j: &usize| points[j] == (x, y));
         if y < best || equal_to_last {
             best = best.min(y);
             on.push(i);
@@ -51,7 +49,9 @@ mod tests {
             .collect();
         let mut on = front(&points);
         on.sort_unstable();
-        let expected: Vec<usize> = (0..points.len()).filter(|&i| !dominated(&points, i)).collect();
+        let expected: Vec<usize> = (0..points.len())
+            .filter(|&i| !dominated(&points, i))
+            .collect();
         assert_eq!(on, expected);
     }
 }

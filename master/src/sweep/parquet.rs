@@ -137,7 +137,11 @@ pub fn write(csv: &Path, out: &Path, schema: &Schema) -> Result<usize, TableErro
     let properties = Arc::new(WriterProperties::builder().build());
     let mut writer =
         SerializedFileWriter::new(file, Arc::new(root), properties).map_err(parquet_error)?;
-    let mut buffers: Vec<Buffer> = schema.columns.iter().map(|(_, k)| Buffer::new(*k)).collect();
+    let mut buffers: Vec<Buffer> = schema
+        .columns
+        .iter()
+        .map(|(_, k)| Buffer::new(*k))
+        .collect();
     let mut reader = csv::ReaderBuilder::new()
         .from_path(csv)
         .map_err(|e| bad(csv, 0, &e.to_string()))?;
@@ -174,7 +178,9 @@ fn write_group(
     let mut group = writer.next_row_group()?;
     for (buffer, (_, kind)) in buffers.iter_mut().zip(&schema.columns) {
         let Some(mut column) = group.next_column()? else {
-            return Err(ParquetError::General("fewer columns than the schema".to_owned()));
+            return Err(ParquetError::General(
+                "fewer columns than the schema".to_owned(),
+            ));
         };
         buffer.write(column.untyped(), *kind == Kind::Run)?;
         column.close()?;

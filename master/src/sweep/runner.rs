@@ -91,15 +91,16 @@ pub fn run_all(
 pub fn run_one(study: &Study<'_>, run: usize) -> Row {
     let values = study.plan.points[run].clone();
     let mut seed = None;
-    let outcome = catch_unwind(AssertUnwindSafe(|| measure(study, run, &mut seed)))
-        .unwrap_or_else(|payload| {
+    let outcome = catch_unwind(AssertUnwindSafe(|| measure(study, run, &mut seed))).unwrap_or_else(
+        |payload| {
             let said = payload
                 .downcast_ref::<&str>()
                 .map(|s| (*s).to_owned())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
             Err(format!("the run panicked: {said}"))
-        });
+        },
+    );
     Row {
         run,
         values,
@@ -126,8 +127,9 @@ fn measure(study: &Study<'_>, run: usize, seed: &mut Option<i64>) -> Result<Vec<
     let summary = match &study.series {
         Some(folder) => {
             let path = folder.join(format!("run-{run:06}.csv"));
-            let mut csv = CsvWriter::create(&path, experiment.recorded(), experiment.output_interval)
-                .map_err(|e| chain(&e))?;
+            let mut csv =
+                CsvWriter::create(&path, experiment.recorded(), experiment.output_interval)
+                    .map_err(|e| chain(&e))?;
             let observers: &mut [&mut dyn Observer] = &mut [&mut recorder, &mut csv];
             algorithm::run(&mut system, &settings, observers)
         }

@@ -239,7 +239,10 @@ fn levels(arg: &str, spec: &str) -> Result<Levels, SpecError> {
         };
     }
     let values: Vec<Value> = spec.split(',').map(|w| Value::parse(w.trim())).collect();
-    if values.iter().any(|v| matches!(v, Value::Text(t) if t.is_empty())) {
+    if values
+        .iter()
+        .any(|v| matches!(v, Value::Text(t) if t.is_empty()))
+    {
         return Err(SpecError::EmptyValue(arg.to_owned()));
     }
     Ok(Levels::List(values))
@@ -257,7 +260,10 @@ mod tests {
     #[test]
     fn a_negative_range_with_a_count_includes_both_ends_evenly() {
         let axis = Axis::parse("controller.kb=-15000:-1000:57").unwrap();
-        assert_eq!((axis.instance.as_str(), axis.variable.as_str()), ("controller", "kb"));
+        assert_eq!(
+            (axis.instance.as_str(), axis.variable.as_str()),
+            ("controller", "kb")
+        );
         let v = numbers(&axis.grid_values().unwrap());
         assert_eq!(v.len(), 57);
         assert_eq!((v[0], v[56]), (-15000.0, -1000.0));

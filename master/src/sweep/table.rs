@@ -198,7 +198,10 @@ fn drop_partial_line(path: &Path) -> Result<(), TableError> {
     let bytes = std::fs::read(path).map_err(io(path))?;
     let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     if keep < bytes.len() {
-        let file = OpenOptions::new().write(true).open(path).map_err(io(path))?;
+        let file = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io(path))?;
         file.set_len(keep as u64).map_err(io(path))?;
     }
     Ok(())

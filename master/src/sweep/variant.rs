@@ -137,7 +137,10 @@ fn participant_table<'a>(
     let spelling = ["roads", "participants"]
         .into_iter()
         .find(|s| document.get(s).and_then(|t| t.get(name)).is_some())?;
-    document.get_mut(spelling)?.get_mut(name)?.as_table_like_mut()
+    document
+        .get_mut(spelling)?
+        .get_mut(name)?
+        .as_table_like_mut()
 }
 
 /// `v` as a TOML value of the type the file gives the key (an integer stays an integer), else

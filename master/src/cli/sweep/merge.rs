@@ -26,7 +26,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args.output.display()
     );
     if !merged.missing_shards.is_empty() {
-        let list: Vec<String> = merged.missing_shards.iter().map(|i| format!("{i}/{}", merged.count)).collect();
+        let list: Vec<String> = merged
+            .missing_shards
+            .iter()
+            .map(|i| format!("{i}/{}", merged.count))
+            .collect();
         crate::eprintln_or_drop!(
             "qcar sweep-merge: warning: no folder holds shard {}: the table lacks their runs",
             list.join(", ")
