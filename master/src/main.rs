@@ -42,6 +42,8 @@ enum Command {
     Sweep(cli::sweep::Args),
     /// Merge the shards of a `sweep --shard I/N` into the table of the whole study.
     SweepMerge(cli::sweep::merge::Args),
+    /// Plot a study's trade-off: a scatter with the Pareto front, or a carpet (PNG or SVG).
+    SweepPlot(cli::sweep::plot::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -86,6 +88,7 @@ fn main() -> std::process::ExitCode {
         Command::Map(args) => cli::map::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
         Command::SweepMerge(args) => cli::sweep::merge::run(args),
+        Command::SweepPlot(args) => cli::sweep::plot::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),

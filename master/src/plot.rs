@@ -17,6 +17,7 @@ mod style;
 mod svg;
 mod text;
 mod ticks;
+pub mod xy;
 
 use std::path::Path;
 
@@ -27,6 +28,7 @@ pub use envelope::envelope;
 pub use style::{LINE_WIDTH, MAX_SERIES, hex};
 pub use text::{Shift, Span, Text};
 pub use ticks::{labels as tick_labels, ticks};
+pub use xy::{Layer, Look, XyChart};
 
 /// One line of a panel.
 #[derive(Debug, Clone, PartialEq)]

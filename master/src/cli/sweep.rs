@@ -7,6 +7,7 @@
 //! is finished, and a rerun continues.
 
 pub mod merge;
+pub mod plot;
 mod progress;
 
 use std::path::{Path, PathBuf};

@@ -140,6 +140,27 @@ impl Svg {
         );
     }
 
+    /// A marker: a circle of radius `r` px, filled with `fill` ("none" for a ring) and outlined
+    /// in `stroke`.
+    pub fn circle(
+        &mut self,
+        (x, y): (f64, f64),
+        r: f64,
+        fill: &str,
+        stroke: &str,
+        clip: Option<&str>,
+    ) {
+        let clip = clip.map_or(String::new(), |c| format!(" clip-path=\"url(#{c})\""));
+        let _ = writeln!(
+            self.out,
+            "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{fill}\" stroke=\"{stroke}\" \
+             stroke-width=\"1.5\"{clip}/>",
+            num(x),
+            num(y),
+            num(r)
+        );
+    }
+
     /// A data line, optionally clipped to `clip`.
     pub fn polyline(&mut self, points: &[(f64, f64)], stroke: Stroke<'_>, clip: Option<&str>) {
         let mut coords = String::with_capacity(points.len() * 14);
