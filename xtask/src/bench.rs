@@ -15,6 +15,7 @@ mod dcp;
 mod machine;
 mod measure;
 mod scenarios;
+mod sweep;
 mod table;
 
 pub use scenarios::CONTAINER as SKYHOOK_CONTAINER;
@@ -46,7 +47,9 @@ pub struct BenchOptions {
 }
 
 /// The parts of a bench run, in order, as `--only` names them.
-pub const PARTS: [&str; 6] = ["coupled", "alone", "sweeps", "memory", "plant", "dcp"];
+pub const PARTS: [&str; 7] = [
+    "coupled", "alone", "sweeps", "memory", "plant", "dcp", "sweep",
+];
 
 impl Default for BenchOptions {
     fn default() -> Self {
@@ -163,6 +166,10 @@ pub fn run(options: &BenchOptions) -> Result<Table> {
             bench.sizes.dcp_srt,
             bench.sizes.dcp_nrt,
         )?);
+    }
+    if wanted("sweep") {
+        eprintln!("bench: issue 18 qcar sweep on 1 and 2 threads ...");
+        rows.extend(bench.sweep_command()?);
     }
     let table = Table {
         machine,
@@ -583,7 +590,8 @@ interleaved repetitions and prints each against its comparison.
   --no-python      leave out fmpy and fmucontainer
   --markdown FILE  also write the table as Markdown
   --only PART,...  only these parts: coupled (items 1-2), alone (3), sweeps (4), memory (5),
-                   plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated)";
+                   plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated),
+                   sweep (issue 18: the qcar sweep command on 1 and 2 threads)";
 
 /// `cargo xtask bench ARGS`: parses the arguments, runs, prints; fails if a target is missed
 /// only in the sense of saying so (the exit status stays 0: a missed target is a finding).
