@@ -94,6 +94,34 @@ fn column<'a>(header: &[String], row: &'a [String], name: &str) -> &'a str {
     &row[i]
 }
 
+/// runs.parquet, read by the parquet crate's own reader, holds the rows of runs.csv: the same
+/// numbers to the bit, strings as strings, empty fields as nulls.
+fn parquet_matches_csv(study: &Path) {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let file = std::fs::File::open(study.join("runs.parquet")).unwrap();
+    let reader = SerializedFileReader::new(file).unwrap();
+    let (header, rows) = table(&study.join("runs.csv"));
+    let mut read = 0;
+    for (row, expected) in reader.get_row_iter(None).unwrap().zip(&rows) {
+        let row = row.unwrap();
+        let fields: Vec<(&String, &Field)> = row.get_column_iter().collect();
+        let names: Vec<&String> = fields.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, header.iter().collect::<Vec<_>>());
+        for ((name, field), text) in fields.iter().zip(expected) {
+            match field {
+                Field::Null => assert_eq!(text, "", "{name}"),
+                Field::Double(v) => assert_eq!(*v, text.parse::<f64>().unwrap(), "{name}"),
+                Field::Long(v) => assert_eq!(v.to_string(), *text, "{name}"),
+                Field::Str(v) => assert_eq!(v, text, "{name}"),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        read += 1;
+    }
+    assert_eq!(read, rows.len());
+}
+
 const KB: &str = "controller.kb=-15000:-1000:4";
 const CLASS: &str = "road.class=B,C";
 
@@ -150,6 +178,7 @@ fn the_shards_merged_are_the_unsharded_study_byte_for_byte() {
             "-1000"
         ]
     );
+    parquet_matches_csv(&whole);
     // Each shard holds the runs I mod 3 only.
     let (_, first) = table(&shards[1].join("runs.csv"));
     let runs: Vec<&str> = first.iter().map(|r| r[0].as_str()).collect();

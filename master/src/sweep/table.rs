@@ -343,7 +343,10 @@ mod tests {
         let mut file = OpenOptions::new().append(true).open(&path).unwrap();
         file.write_all(b"3,3,A,1").unwrap();
         assert_eq!(done_runs(&path, &s).unwrap(), [2, 0, 1]);
-        assert_eq!(write_sorted(&[path.clone()], &path, &s).unwrap(), 3);
+        assert_eq!(
+            write_sorted(std::slice::from_ref(&path), &path, &s).unwrap(),
+            3
+        );
         let text = std::fs::read_to_string(&path).unwrap();
         let runs: Vec<&str> = text.lines().skip(1).map(|l| &l[..1]).collect();
         assert_eq!(runs, ["0", "1", "2"]);
