@@ -40,3 +40,5 @@ pub mod road;
 pub mod sensors;
 pub mod ssp;
 pub mod system;
+pub mod system_file;
+pub mod transform;

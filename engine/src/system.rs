@@ -7,6 +7,7 @@
 use thiserror::Error;
 
 use crate::participant::{Direction, Participant, Port, PortType};
+use crate::transform::Transform;
 
 /// One port of one participant, by index (participant in the system, port in its `ports()`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -15,11 +16,13 @@ pub struct PortId {
     pub port: usize,
 }
 
-/// An output feeding an input of the same type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// An output feeding an input of the same type, through a transformation (the identity but for
+/// SSP systems that declare one).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Connection {
     pub from: PortId,
     pub to: PortId,
+    pub transform: Transform,
 }
 
 /// Why a participant or a connection was refused. Names are `instance.variable`.
@@ -46,6 +49,13 @@ pub enum SystemError {
     },
     #[error("input `{0}` is connected twice")]
     InputConnectedTwice(String),
+    #[error("the connection `{from}` -> `{to}` is {kind:?} but its transformation works on {transform:?}")]
+    TransformMismatch {
+        from: String,
+        to: String,
+        kind: PortType,
+        transform: PortType,
+    },
 }
 
 /// Participants and connections, ready for an algorithm.
@@ -98,15 +108,27 @@ impl System {
         }
     }
 
-    /// Finds `instance.variable`. The instance is the text before the first dot, so variable
-    /// names may contain dots (`body.v` in Modelica-style names).
+    /// Finds `instance.variable`. Both may contain dots (`sub.plant`, an SSP component in a
+    /// nested system; `body.v`, a Modelica-style variable): the instance is the longest
+    /// participant name the text starts with, else the text before the first dot.
     pub fn find(&self, name: &str) -> Result<PortId, SystemError> {
-        let (instance, variable) = name
+        let (first, _) = name
             .split_once('.')
             .ok_or_else(|| SystemError::BadName(name.to_owned()))?;
-        let participant = self
-            .index_of(instance)
-            .ok_or_else(|| SystemError::UnknownInstance(instance.to_owned()))?;
+        let longest = self
+            .participants
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| {
+                name.strip_prefix(p.name())
+                    .is_some_and(|rest| rest.starts_with('.'))
+            })
+            .max_by_key(|(_, p)| p.name().len());
+        let (participant, instance) = match longest {
+            Some((i, p)) => (i, p.name()),
+            None => return Err(SystemError::UnknownInstance(first.to_owned())),
+        };
+        let variable = &name[instance.len() + 1..];
         let port = self.participants[participant]
             .ports()
             .iter()
@@ -120,6 +142,16 @@ impl System {
 
     /// Connects an output to an input of the same type; an input takes one source only.
     pub fn connect(&mut self, from: PortId, to: PortId) -> Result<(), SystemError> {
+        self.connect_with(from, to, Transform::Identity)
+    }
+
+    /// [`System::connect`] through a transformation of the connection's type.
+    pub fn connect_with(
+        &mut self,
+        from: PortId,
+        to: PortId,
+        transform: Transform,
+    ) -> Result<(), SystemError> {
         let (from_port, to_port) = match (self.port(from), self.port(to)) {
             (Some(f), Some(t)) => (f, t),
             (None, _) => return Err(SystemError::BadName(self.qualified_name(from))),
@@ -139,18 +171,42 @@ impl System {
                 to_kind: to_port.kind,
             });
         }
+        if let Some(kind) = transform.kind()
+            && kind != from_port.kind
+        {
+            return Err(SystemError::TransformMismatch {
+                from: self.qualified_name(from),
+                to: self.qualified_name(to),
+                kind: from_port.kind,
+                transform: kind,
+            });
+        }
         if self.connections.iter().any(|c| c.to == to) {
             return Err(SystemError::InputConnectedTwice(self.qualified_name(to)));
         }
-        self.connections.push(Connection { from, to });
+        self.connections.push(Connection {
+            from,
+            to,
+            transform,
+        });
         Ok(())
     }
 
     /// Connects by names, `connect_names("plant.zs_dot", "controller.zs_dot")`.
     pub fn connect_names(&mut self, from: &str, to: &str) -> Result<(), SystemError> {
+        self.connect_names_with(from, to, Transform::Identity)
+    }
+
+    /// [`System::connect_names`] through a transformation.
+    pub fn connect_names_with(
+        &mut self,
+        from: &str,
+        to: &str,
+        transform: Transform,
+    ) -> Result<(), SystemError> {
         let from = self.find(from)?;
         let to = self.find(to)?;
-        self.connect(from, to)
+        self.connect_with(from, to, transform)
     }
 
     /// Every output of every participant, in participant then port order.

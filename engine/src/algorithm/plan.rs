@@ -10,6 +10,7 @@ use std::collections::{HashMap, HashSet};
 
 use crate::participant::{Direction, Participant, ParticipantError, PortType};
 use crate::system::{PortId, System};
+use crate::transform::{Transform, Transformable};
 
 use super::schedule::Exchange;
 use super::values::{Column, Layout, Values};
@@ -27,10 +28,15 @@ struct SetBatch<T> {
     refs: Vec<u32>,
     sources: Vec<usize>,
     buffer: Vec<T>,
+    /// The entries whose connection transforms the value (SSP), by index into `buffer`.
+    transforms: Vec<(usize, Transform)>,
 }
 
-impl<T: Clone + Default> SetBatch<T> {
-    fn push(&mut self, reference: u32, source: usize) {
+impl<T: Clone + Default + Transformable> SetBatch<T> {
+    fn push(&mut self, reference: u32, source: usize, transform: &Transform) {
+        if !transform.is_identity() {
+            self.transforms.push((self.refs.len(), transform.clone()));
+        }
         self.refs.push(reference);
         self.sources.push(source);
         self.buffer.push(T::default());
@@ -40,6 +46,11 @@ impl<T: Clone + Default> SetBatch<T> {
     fn gather(&mut self, store: &[T]) {
         for (value, &source) in self.buffer.iter_mut().zip(&self.sources) {
             value.clone_from(&store[source]);
+        }
+        for (index, transform) in &self.transforms {
+            if let Some(value) = self.buffer.get_mut(*index) {
+                value.transform(transform);
+            }
         }
     }
 }
@@ -257,11 +268,12 @@ fn fill_set(
         let Some(&(_, slot)) = slots.get(&c.from) else {
             continue;
         };
+        let t = &c.transform;
         match desc.kind {
-            PortType::Real => real.push(desc.reference, slot),
-            PortType::Integer => integer.push(desc.reference, slot),
-            PortType::Boolean => boolean.push(desc.reference, slot),
-            PortType::String => string.push(desc.reference, slot),
+            PortType::Real => real.push(desc.reference, slot, t),
+            PortType::Integer => integer.push(desc.reference, slot, t),
+            PortType::Boolean => boolean.push(desc.reference, slot, t),
+            PortType::String => string.push(desc.reference, slot, t),
         }
     }
 }

@@ -56,7 +56,9 @@ impl ErrorKind {
             SystemError::UnknownInstance(_) => Self::UnknownInstance,
             SystemError::UnknownVariable { .. } => Self::UnknownVariable,
             SystemError::NotAnOutput(_) | SystemError::NotAnInput(_) => Self::WrongCausality,
-            SystemError::TypeMismatch { .. } => Self::TypeMismatch,
+            SystemError::TypeMismatch { .. } | SystemError::TransformMismatch { .. } => {
+                Self::TypeMismatch
+            }
             SystemError::InputConnectedTwice(_) => Self::InputConnectedTwice,
         }
     }

@@ -45,18 +45,21 @@ use std::path::{Path, PathBuf};
 use crate::algorithm::{Method, Settings};
 use crate::participant::Direction;
 use crate::system::System;
+use crate::transform::Transform;
 
 pub use error::{ErrorKind, ExperimentError};
 pub use registry::{ReadSpec, Registry};
 pub use spec::{Entry, Environment, Located, ParticipantSpec, SpecError, SpecTable};
 pub use start::{StartError, StartValue, set_start_value};
 
-/// `from -> to`, by `instance.variable` names.
+/// `from -> to`, by `instance.variable` names, with the transformation an SSP connection
+/// declares (the identity in TOML).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConnectionSpec {
     pub from: String,
     pub to: String,
     pub line: usize,
+    pub transform: Transform,
 }
 
 /// A read experiment, checked on its own but not yet against any participant.
@@ -163,7 +166,7 @@ impl Experiment {
         }
         for c in &self.connections {
             system
-                .connect_names(&c.from, &c.to)
+                .connect_names_with(&c.from, &c.to, c.transform.clone())
                 .map_err(|e| self.error(c.line, ErrorKind::of(&e), e.to_string()))?;
         }
         self.check_record(&system)?;

@@ -275,6 +275,7 @@ impl Reader<'_> {
                 from: (*from).to_owned(),
                 to: (*to).to_owned(),
                 line,
+                transform: crate::transform::Transform::Identity,
             }),
             _ => Err(self.error(
                 text.span().start,

@@ -163,6 +163,25 @@ impl InputTable {
         &self.signals
     }
 
+    /// The signals `rename` gives a new name, under that name (the others left out): an SSP's
+    /// sampled system inputs `road.zr` become the signal `zr` of a participant `road`.
+    pub fn renamed(&self, rename: impl Fn(&str) -> Option<String>) -> Self {
+        let signals = self
+            .signals
+            .iter()
+            .filter_map(|s| {
+                rename(&s.name).map(|name| Signal {
+                    name,
+                    ..s.clone()
+                })
+            })
+            .collect();
+        Self {
+            times: self.times.clone(),
+            signals,
+        }
+    }
+
     /// The value of signal `index` at time `t`.
     pub fn value(&self, index: usize, t: f64) -> f64 {
         let Some(signal) = self.signals.get(index) else {

@@ -10,16 +10,18 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 
-use engine::algorithm::{self, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
+use engine::algorithm::{self, Layout, Method, Observer, ObserverError, RunInfo, Values, Wanted};
 use engine::experiment::{Assembled, Environment, Experiment};
 use engine::loader::Loader;
 use engine::pacer::Pacer;
 use engine::results::CsvWriter;
+use engine::system_file;
 
 /// Arguments of `qcar run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The experiment file (TOML).
+    /// The experiment: a TOML file, an SSP system (`.ssp` archive, `.ssd`, or a folder holding
+    /// `SystemStructure.ssd`) or an OSP system structure (`OspSystemStructure.xml`, or its folder).
     pub experiment: PathBuf,
     /// Where to write the results (default: the experiment's output.file, else the experiment
     /// file with the extension .csv).
@@ -28,6 +30,12 @@ pub struct Args {
     /// Stop time in s, instead of the experiment's stop_time.
     #[arg(long)]
     pub stop_time: Option<f64>,
+    /// Base communication step in s, instead of the experiment's.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Coupling algorithm, instead of the experiment's.
+    #[arg(long, value_enum)]
+    pub algorithm: Option<Algorithm>,
     /// Pace the run by the wall clock: each communication point waits for its deadline,
     /// FACTOR times real time (default 1; 2 runs twice as fast as the clock).
     #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
@@ -38,12 +46,31 @@ pub struct Args {
     pub strict: bool,
 }
 
+/// `--algorithm`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Algorithm {
+    GaussSeidel,
+    Jacobi,
+}
+
 /// Runs `qcar run`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     refuse_an_fmu(&args.experiment)?;
-    let mut experiment = Experiment::read(&args.experiment)?;
+    // An SSP or OSP file is read into the same experiment; its archive stays unpacked until the
+    // run ends.
+    let (mut experiment, _system_file) = read_experiment(args)?;
     if let Some(stop) = args.stop_time {
         experiment.stop_time = stop;
+    }
+    if let Some(step) = args.step {
+        anyhow::ensure!(step.is_finite() && step > 0.0, "--step must be > 0 s, not {step}");
+        experiment.step = step;
+    }
+    if let Some(algorithm) = args.algorithm {
+        experiment.method = match algorithm {
+            Algorithm::GaussSeidel => Method::GaussSeidel,
+            Algorithm::Jacobi => Method::Jacobi,
+        };
     }
     let Assembled {
         mut system,
@@ -104,6 +131,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Err(error) => Err(error).with_context(|| kept_results(&output, progress.last_time)),
     }
+}
+
+/// The experiment at `args.experiment`, whichever of the three spellings it is in.
+fn read_experiment(args: &Args) -> anyhow::Result<(Experiment, Option<system_file::SystemFile>)> {
+    if system_file::format_of(&args.experiment).is_none() {
+        return Ok((Experiment::read(&args.experiment)?, None));
+    }
+    let defaults = system_file::Defaults {
+        stop_time: args.stop_time,
+        step: args.step,
+    };
+    let file = system_file::read(&args.experiment, &defaults)?;
+    for warning in &file.warnings {
+        crate::eprintln_or_drop!("warning: {warning}");
+    }
+    if args.strict && !file.warnings.is_empty() {
+        anyhow::bail!(
+            "--strict: {} warning(s) about {} (above)",
+            file.warnings.len(),
+            args.experiment.display()
+        );
+    }
+    Ok((file.experiment.clone(), Some(file)))
 }
 
 /// `qcar run X.fmu` is a natural first try; say which command runs one FMU instead of failing
