@@ -172,6 +172,16 @@ fn the_command_line_overrides_the_file_and_an_ssp_archive_runs_like_its_folder()
     let (from_folder, _) = run_ok(&folder, &[]);
     let (from_file, _) = run_ok(&ssd, &[]);
     assert_eq!(from_folder, from_file);
+    // And as an archive of that folder.
+    let archive = dir.path().join("chain.ssp");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&archive).unwrap());
+    for name in ["SystemStructure.ssd", "a.ssv"] {
+        zip.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+        std::io::Write::write_all(&mut zip, &std::fs::read(folder.join(name)).unwrap()).unwrap();
+    }
+    zip.finish().unwrap();
+    let (from_archive, _) = run_ok(&archive, &[]);
+    assert_eq!(from_archive, from_file);
 }
 
 fn refused(system: &Path, extra: &[&str]) -> String {
