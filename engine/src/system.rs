@@ -49,7 +49,9 @@ pub enum SystemError {
     },
     #[error("input `{0}` is connected twice")]
     InputConnectedTwice(String),
-    #[error("the connection `{from}` -> `{to}` is {kind:?} but its transformation works on {transform:?}")]
+    #[error(
+        "the connection `{from}` -> `{to}` is {kind:?} but its transformation works on {transform:?}"
+    )]
     TransformMismatch {
         from: String,
         to: String,

@@ -73,7 +73,10 @@ fn compose<T: Copy + PartialEq>(a: &[(T, T)], b: &[(T, T)]) -> Vec<(T, T)> {
             sources.push(*s);
         }
     }
-    sources.into_iter().map(|s| (s, look(b, look(a, s)))).collect()
+    sources
+        .into_iter()
+        .map(|s| (s, look(b, look(a, s))))
+        .collect()
 }
 
 /// A value a transformation can change.
@@ -150,7 +153,13 @@ mod tests {
         let mut flag = true;
         flag.transform(&Transform::Boolean(vec![(true, false)]));
         assert!(!flag);
-        assert!(Transform::Linear { factor: 1.0, offset: 0.0 }.is_identity());
+        assert!(
+            Transform::Linear {
+                factor: 1.0,
+                offset: 0.0
+            }
+            .is_identity()
+        );
         assert_eq!(a.then(&Transform::Boolean(vec![])), None);
     }
 }

@@ -31,16 +31,27 @@ fn last_row(csv: &Path) -> BTreeMap<String, String> {
 }
 
 fn split(line: &str) -> Vec<String> {
-    line.split(',').map(|f| f.trim_matches('"').to_owned()).collect()
+    line.split(',')
+        .map(|f| f.trim_matches('"').to_owned())
+        .collect()
 }
 
 fn run_ok(system: &Path, extra: &[&str]) -> (BTreeMap<String, String>, String) {
     let csv = system.with_extension("out.csv");
-    let mut args = vec!["run", system.to_str().unwrap(), "--output-file", csv.to_str().unwrap()];
+    let mut args = vec![
+        "run",
+        system.to_str().unwrap(),
+        "--output-file",
+        csv.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let out = qcar(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "qcar run {}: {stderr}", system.display());
+    assert!(
+        out.status.success(),
+        "qcar run {}: {stderr}",
+        system.display()
+    );
     (last_row(&csv), stderr)
 }
 
@@ -82,6 +93,7 @@ fn chain_ssd(fmu: &Path) -> String {
           <ssd:Connector name="count" kind="input"><ssc:Integer/></ssd:Connector>
           <ssd:Connector name="flag" kind="input"><ssc:Boolean/></ssd:Connector>
           <ssd:Connector name="text" kind="input"><ssc:String/></ssd:Connector>
+          <ssd:Connector name="option" kind="input"><ssc:Enumeration name="Option"/></ssd:Connector>
         </ssd:Connectors>
         <ssd:Elements>
           <ssd:Component name="b" source="file:{fmu}"/>
@@ -91,6 +103,7 @@ fn chain_ssd(fmu: &Path) -> String {
           <ssd:Connection startConnector="count" endElement="b" endConnector="Int32_input"/>
           <ssd:Connection startConnector="flag" endElement="b" endConnector="Boolean_input"/>
           <ssd:Connection startConnector="text" endElement="b" endConnector="String_input"/>
+          <ssd:Connection startConnector="option" endElement="b" endConnector="Enumeration_input"/>
         </ssd:Connections>
       </ssd:System>
     </ssd:Elements>
@@ -105,6 +118,9 @@ fn chain_ssd(fmu: &Path) -> String {
         <ssc:BooleanMappingTransformation><ssc:MapEntry source="true" target="false"/></ssc:BooleanMappingTransformation>
       </ssd:Connection>
       <ssd:Connection startElement="a" startConnector="String_output" endElement="sub" endConnector="text"/>
+      <ssd:Connection startElement="a" startConnector="Enumeration_output" endElement="sub" endConnector="option">
+        <ssc:EnumerationMappingTransformation><ssc:MapEntry source="Option 2" target="Option 1"/></ssc:EnumerationMappingTransformation>
+      </ssd:Connection>
     </ssd:Connections>
   </ssd:System>
   <ssd:Units>
@@ -145,7 +161,10 @@ fn an_ssp_system_runs_with_transformations_units_parameters_and_nesting() {
     let dir = tempfile::tempdir().unwrap();
     let ssd = write_chain(dir.path());
     let (row, stderr) = run_ok(&ssd, &[]);
-    assert_eq!(row["time"], "0.5", "the default experiment's stop time: {stderr}");
+    assert_eq!(
+        row["time"], "0.5",
+        "the default experiment's stop time: {stderr}"
+    );
     // 10 km/h through "2 x + 1" is 21 km/h, in m/s 21 / 3.6.
     let speed: f64 = row["sub.b.Float64_continuous_output"].parse().unwrap();
     assert!((speed - 21.0 / 3.6).abs() < 1e-12, "{speed}");
@@ -154,15 +173,35 @@ fn an_ssp_system_runs_with_transformations_units_parameters_and_nesting() {
     assert_eq!(row["sub.b.Int32_output"], "5", "3 mapped to 5");
     assert_eq!(row["a.Boolean_output"], "1");
     assert_eq!(row["sub.b.Boolean_output"], "0", "true mapped to false");
-    assert_eq!(row["sub.b.String_output"], "Euler", "a String parameter passed on");
-    assert_eq!(row["a.Enumeration_output"], "2", "the enumeration item `Option 2`");
+    assert_eq!(
+        row["sub.b.String_output"], "Euler",
+        "a String parameter passed on"
+    );
+    assert_eq!(
+        row["a.Enumeration_output"], "2",
+        "the enumeration item `Option 2`"
+    );
+    assert_eq!(
+        row["sub.b.Enumeration_output"], "1",
+        "`Option 2` mapped to `Option 1`"
+    );
 }
 
 #[test]
 fn the_command_line_overrides_the_file_and_an_ssp_archive_runs_like_its_folder() {
     let dir = tempfile::tempdir().unwrap();
     let ssd = write_chain(dir.path());
-    let (row, _) = run_ok(&ssd, &["--stop-time", "0.3", "--step", "0.05", "--algorithm", "gauss-seidel"]);
+    let (row, _) = run_ok(
+        &ssd,
+        &[
+            "--stop-time",
+            "0.3",
+            "--step",
+            "0.05",
+            "--algorithm",
+            "gauss-seidel",
+        ],
+    );
     assert_eq!(row["time"], "0.3");
     // The same system as a folder holding SystemStructure.ssd.
     let folder = dir.path().join("chain_folder");
@@ -176,7 +215,8 @@ fn the_command_line_overrides_the_file_and_an_ssp_archive_runs_like_its_folder()
     let archive = dir.path().join("chain.ssp");
     let mut zip = zip::ZipWriter::new(std::fs::File::create(&archive).unwrap());
     for name in ["SystemStructure.ssd", "a.ssv"] {
-        zip.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+        zip.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
         std::io::Write::write_all(&mut zip, &std::fs::read(folder.join(name)).unwrap()).unwrap();
     }
     zip.finish().unwrap();
@@ -188,7 +228,11 @@ fn refused(system: &Path, extra: &[&str]) -> String {
     let mut args = vec!["run", system.to_str().unwrap()];
     args.extend_from_slice(extra);
     let out = qcar(&args);
-    assert!(!out.status.success(), "{} should be refused", system.display());
+    assert!(
+        !out.status.success(),
+        "{} should be refused",
+        system.display()
+    );
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
@@ -204,13 +248,17 @@ fn what_qcar_cannot_do_is_refused_by_element_and_line() {
     let cases = [
         (
             "dictionary.ssd",
-            with("    <ssd:SignalDictionaries><ssd:SignalDictionary name=\"d\"/></ssd:SignalDictionaries>"),
+            with(
+                "    <ssd:SignalDictionaries><ssd:SignalDictionary name=\"d\"/></ssd:SignalDictionaries>",
+            ),
             ":6:",
             "signal dictionaries",
         ),
         (
             "nested.ssd",
-            with("    <ssd:Elements>\n      <ssd:Component name=\"x\" type=\"application/x-ssp-package\" source=\"x.ssp\"/>\n    </ssd:Elements>"),
+            with(
+                "    <ssd:Elements>\n      <ssd:Component name=\"x\" type=\"application/x-ssp-package\" source=\"x.ssp\"/>\n    </ssd:Elements>",
+            ),
             ":7:",
             "application/x-ssp-package",
         ),
@@ -237,7 +285,10 @@ fn what_qcar_cannot_do_is_refused_by_element_and_line() {
         let path = dir.path().join(name);
         std::fs::write(&path, text).unwrap();
         let stderr = refused(&path, &["--step", "0.1"]);
-        assert!(stderr.contains(&format!("{name}{line}")), "{name}: {stderr}");
+        assert!(
+            stderr.contains(&format!("{name}{line}")),
+            "{name}: {stderr}"
+        );
         assert!(stderr.contains(what), "{name}: {stderr}");
     }
 }
@@ -288,7 +339,10 @@ fn an_osp_system_runs_oriented_by_the_model_descriptions() {
     );
     let (row, stderr) = run_ok(&path, &["--stop-time", "1"]);
     assert!(stderr.contains("oriented by the FMU"), "{stderr}");
-    assert!(stderr.contains("OspSystemStructure.xml:17"), "the line of the Variable: {stderr}");
+    assert!(
+        stderr.contains("OspSystemStructure.xml:17"),
+        "the line of the Variable: {stderr}"
+    );
     assert_eq!(row["time"], "1.0");
     assert_eq!(row["b.Float64_continuous_output"], "4.5");
     assert_eq!(row["b.String_output"], "Euler");

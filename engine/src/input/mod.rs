@@ -169,12 +169,7 @@ impl InputTable {
         let signals = self
             .signals
             .iter()
-            .filter_map(|s| {
-                rename(&s.name).map(|name| Signal {
-                    name,
-                    ..s.clone()
-                })
-            })
+            .filter_map(|s| rename(&s.name).map(|name| Signal { name, ..s.clone() }))
             .collect();
         Self {
             times: self.times.clone(),

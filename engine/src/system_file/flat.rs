@@ -34,6 +34,13 @@ pub(super) struct Link {
     pub to: String,
     pub transform: Transform,
     pub line: usize,
+    /// An enumeration mapping by item names, still to be resolved against the two ends (an
+    /// SSP detail; `None` once resolved).
+    pub items: Option<(
+        super::wiring::Key,
+        super::wiring::Key,
+        Vec<(String, String)>,
+    )>,
 }
 
 /// The system inputs qcar's own export samples into a CSV (`road.zr`, ...): read back as

@@ -1,4 +1,4 @@
-//! The unit of an FMU's variable, from its model description (the variable's `unit`, else its
+//! The unit and the enumeration items of an FMU's variable, from its model description (the variable's `unit`, else its
 //! declared type's) and the FMU's `UnitDefinitions`: where an SSD does not restate a
 //! connector's unit, the FMU says what it is.
 
@@ -17,13 +17,39 @@ pub(super) struct Descriptions {
 }
 
 impl Descriptions {
-    /// The unit of `variable` in the FMU at `path` and its definition, if both are known.
-    pub fn unit(&self, path: &Path, variable: &str) -> Option<(String, BaseUnit)> {
+    /// The value of the item named `item` of the enumeration type of `variable` in the FMU at
+    /// `path`.
+    pub fn item_value(&self, path: &Path, variable: &str, item: &str) -> Option<i32> {
+        self.with(path, |md| {
+            let v = md.model_variables.iter().find(|v| v.name == variable)?;
+            let VariableKind::Enumeration(e) = &v.kind else {
+                return None;
+            };
+            let t = md
+                .type_definitions
+                .iter()
+                .find(|t| t.name == e.declared_type)?;
+            let SimpleTypeKind::Enumeration(items) = &t.kind else {
+                return None;
+            };
+            items.items.iter().find(|i| i.name == item).map(|i| i.value)
+        })
+    }
+
+    fn with<T>(&self, path: &Path, f: impl FnOnce(&ModelDescription) -> Option<T>) -> Option<T> {
         let mut opened = self.opened.borrow_mut();
         let description = opened
             .entry(path.to_path_buf())
             .or_insert_with(|| Fmu::open(path).ok().map(|f| f.description().clone()));
-        let md = description.as_ref()?;
+        f(description.as_ref()?)
+    }
+
+    /// The unit of `variable` in the FMU at `path` and its definition, if both are known.
+    pub fn unit(&self, path: &Path, variable: &str) -> Option<(String, BaseUnit)> {
+        self.with(path, |md| Self::unit_in(md, variable))
+    }
+
+    fn unit_in(md: &ModelDescription, variable: &str) -> Option<(String, BaseUnit)> {
         let v = md.model_variables.iter().find(|v| v.name == variable)?;
         let VariableKind::Real(real) = &v.kind else {
             return None;

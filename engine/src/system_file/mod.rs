@@ -37,7 +37,10 @@ pub fn format_of(path: &Path) -> Option<Format> {
         if path.join("SystemStructure.ssd").is_file() {
             return Some(Format::Ssp);
         }
-        return path.join("OspSystemStructure.xml").is_file().then_some(Format::Osp);
+        return path
+            .join("OspSystemStructure.xml")
+            .is_file()
+            .then_some(Format::Osp);
     }
     let extension = path.extension()?.to_str()?.to_ascii_lowercase();
     match extension.as_str() {
@@ -63,7 +66,8 @@ pub fn read(path: &Path, defaults: &Defaults) -> Result<SystemFile, SystemFileEr
         line: 0,
         message,
     };
-    let format = format_of(path).ok_or_else(|| whole("neither an SSP nor an OSP system file".to_owned()))?;
+    let format =
+        format_of(path).ok_or_else(|| whole("neither an SSP nor an OSP system file".to_owned()))?;
     let mut warnings = Vec::new();
     let (flat, unpacked) = match format {
         Format::Ssp => {
@@ -98,7 +102,11 @@ pub fn read(path: &Path, defaults: &Defaults) -> Result<SystemFile, SystemFileEr
 }
 
 /// An error about a file in an unpacked archive, named as inside the archive.
-fn as_user_sees(mut e: SystemFileError, unpacked: Option<&Unpacked>, archive: &Path) -> SystemFileError {
+fn as_user_sees(
+    mut e: SystemFileError,
+    unpacked: Option<&Unpacked>,
+    archive: &Path,
+) -> SystemFileError {
     if let Some(u) = unpacked
         && let Ok(inside) = e.file.strip_prefix(u.root())
     {
@@ -114,7 +122,8 @@ fn locate_ssd(path: &Path) -> Result<(PathBuf, Option<Unpacked>), String> {
         .is_some_and(|e| e.eq_ignore_ascii_case("ssp"))
         && path.is_file();
     if is_archive {
-        let unpacked = Unpacked::open(path).map_err(|e| format!("cannot unpack the SSP archive: {e}"))?;
+        let unpacked =
+            Unpacked::open(path).map_err(|e| format!("cannot unpack the SSP archive: {e}"))?;
         let ssd = unpacked.root().join("SystemStructure.ssd");
         if !ssd.is_file() {
             return Err("the SSP archive holds no SystemStructure.ssd".to_owned());

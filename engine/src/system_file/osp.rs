@@ -51,7 +51,13 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
             "BaseStepSize" => flat.step = Some(xml.parse_number(e, "BaseStepSize", text(e))?),
             "Algorithm" => {
                 if !text(e).eq_ignore_ascii_case("fixedStep") {
-                    return Err(xml.error(e, format!("algorithm {:?}: qcar runs the fixed-step algorithm only", text(e))));
+                    return Err(xml.error(
+                        e,
+                        format!(
+                            "algorithm {:?}: qcar runs the fixed-step algorithm only",
+                            text(e)
+                        ),
+                    ));
                 }
             }
             "Simulators" => {
@@ -62,7 +68,10 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
                 }
             }
             "Functions" if elements(e).next().is_some() => {
-                return Err(xml.error(e, "OSP functions (LinearTransformation, Sum, VectorSum) are not supported"));
+                return Err(xml.error(
+                    e,
+                    "OSP functions (LinearTransformation, Sum, VectorSum) are not supported",
+                ));
             }
             _ => {}
         }
@@ -70,9 +79,17 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
     if let Some(connections) = child(root, "Connections") {
         for c in elements(connections) {
             match c.tag_name().name() {
-                "VariableConnection" => flat.links.push(connection(&xml, c, &flat.components, &fmus, warnings)?),
+                "VariableConnection" => {
+                    flat.links
+                        .push(connection(&xml, c, &flat.components, &fmus, warnings)?)
+                }
                 other => {
-                    return Err(xml.error(c, format!("<{other}> is not supported: qcar reads scalar VariableConnections")));
+                    return Err(xml.error(
+                        c,
+                        format!(
+                            "<{other}> is not supported: qcar reads scalar VariableConnections"
+                        ),
+                    ));
                 }
             }
         }
@@ -85,7 +102,10 @@ fn simulator(xml: &Xml, s: Node, folder: &Path) -> Result<(Component, Fmu), Syst
     let source = xml.required(s, "source")?;
     let relative = source.strip_prefix("file:").unwrap_or(source);
     if relative.contains("://") {
-        return Err(xml.error(s, format!("source {source:?}: qcar reads FMU files relative to the OSP file only")));
+        return Err(xml.error(
+            s,
+            format!("source {source:?}: qcar reads FMU files relative to the OSP file only"),
+        ));
     }
     let path = folder.join(relative);
     let fmu = Fmu::open(&path).map_err(|e| xml.error(s, format!("simulator `{name}`: {e}")))?;
@@ -117,15 +137,19 @@ fn initial(xml: &Xml, typed: Node, variable: &str) -> Result<StartValue, SystemF
     let value = xml.required(typed, "value")?;
     Ok(match typed.tag_name().name() {
         "Real" => StartValue::Real(xml.parse_number(typed, "value", value)?),
-        "Integer" => StartValue::Integer(
-            value
-                .trim()
-                .parse()
-                .map_err(|_| xml.error(typed, format!("`{variable}`: {value:?} is not an integer")))?,
-        ),
+        "Integer" => {
+            StartValue::Integer(value.trim().parse().map_err(|_| {
+                xml.error(typed, format!("`{variable}`: {value:?} is not an integer"))
+            })?)
+        }
         "Boolean" => StartValue::Boolean(xml.parse_boolean(typed, "value", value)?),
         "String" => StartValue::Text(value.to_owned()),
-        other => return Err(xml.error(typed, format!("`{variable}`: <{other}> is not an initial value type"))),
+        other => {
+            return Err(xml.error(
+                typed,
+                format!("`{variable}`: <{other}> is not an initial value type"),
+            ));
+        }
     })
 }
 
@@ -150,7 +174,10 @@ fn connection(
             .ok_or_else(|| xml.error(*v, format!("no simulator `{simulator}`")))?;
         let port = fmus[index].ports().into_iter().find(|p| p.name == name);
         let Some(port) = port else {
-            return Err(xml.error(*v, format!("simulator `{simulator}` has no variable `{name}`")));
+            return Err(xml.error(
+                *v,
+                format!("simulator `{simulator}` has no variable `{name}`"),
+            ));
         };
         let is_output = match port.direction {
             crate::participant::Direction::Output => Some(true),
@@ -175,7 +202,10 @@ fn connection(
         (Some(true), Some(false)) => (first, second),
         (Some(false), Some(true)) => (second, first),
         _ => {
-            return Err(xml.error(c, format!("`{first}` and `{second}` are not an output and an input")));
+            return Err(xml.error(
+                c,
+                format!("`{first}` and `{second}` are not an output and an input"),
+            ));
         }
     };
     Ok(Link {
@@ -183,5 +213,6 @@ fn connection(
         to,
         transform: Transform::Identity,
         line: xml.line(c),
+        items: None,
     })
 }

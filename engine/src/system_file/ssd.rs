@@ -44,7 +44,10 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
     if root.tag_name().name() != "SystemStructureDescription" {
         return Err(xml.error(
             root,
-            format!("<{}> is not an SSP SystemStructureDescription", root.tag_name().name()),
+            format!(
+                "<{}> is not an SSP SystemStructureDescription",
+                root.tag_name().name()
+            ),
         ));
     }
     if let Some(version) = root.attribute("version")
@@ -120,7 +123,10 @@ impl Reader<'_, '_> {
         for e in elements(system) {
             match e.tag_name().name() {
                 "SignalDictionaries" => {
-                    return Err(xml.error(e, "signal dictionaries are not supported: connect the signals directly"));
+                    return Err(xml.error(
+                        e,
+                        "signal dictionaries are not supported: connect the signals directly",
+                    ));
                 }
                 "Connectors" => self.connectors(e, Key::System(path.to_owned(), String::new()))?,
                 "ParameterBindings" => {
@@ -136,7 +142,8 @@ impl Reader<'_, '_> {
         {
             for c in children(list, "Connector") {
                 if c.attribute("kind") == Some("input") {
-                    self.root_inputs.push((xml.required(c, "name")?.to_owned(), xml.line(c)));
+                    self.root_inputs
+                        .push((xml.required(c, "name")?.to_owned(), xml.line(c)));
                 }
             }
         }
@@ -154,7 +161,9 @@ impl Reader<'_, '_> {
                         return Err(xml.error(e, "signal dictionary references are not supported"));
                     }
                     other => {
-                        return Err(xml.error(e, format!("<{other}> is not an element qcar can run")));
+                        return Err(
+                            xml.error(e, format!("<{other}> is not an element qcar can run"))
+                        );
                     }
                 }
             }
@@ -198,7 +207,9 @@ impl Reader<'_, '_> {
         if node.attribute("implementation") == Some("ModelExchange") {
             return Err(xml.error(
                 node,
-                format!("component `{name}` asks for Model Exchange: qcar imports FMI 2.0 Co-Simulation"),
+                format!(
+                    "component `{name}` asks for Model Exchange: qcar imports FMI 2.0 Co-Simulation"
+                ),
             ));
         }
         let source = self.source(node, xml.required(node, "source")?)?;
@@ -228,7 +239,9 @@ impl Reader<'_, '_> {
         if relative.contains("://") || relative.starts_with('#') {
             return Err(self.xml.error(
                 node,
-                format!("source {uri:?}: qcar reads files relative to the SSD (or file: URIs) only"),
+                format!(
+                    "source {uri:?}: qcar reads files relative to the SSD (or file: URIs) only"
+                ),
             ));
         }
         Ok(self.folder.join(relative))
@@ -239,20 +252,28 @@ impl Reader<'_, '_> {
         let mut out = Vec::new();
         for binding in children(list, "ParameterBinding") {
             if let Some(mapping) = child(binding, "ParameterMapping") {
-                return Err(xml.error(mapping, "parameter mappings are not supported: name the parameters as the FMU does"));
+                return Err(xml.error(
+                    mapping,
+                    "parameter mappings are not supported: name the parameters as the FMU does",
+                ));
             }
             if let Some(kind) = binding.attribute("type")
                 && kind != "application/x-ssp-parameter-set"
             {
-                return Err(xml.error(binding, format!("parameter binding of type {kind}: qcar reads SSV parameter sets only")));
+                return Err(xml.error(
+                    binding,
+                    format!("parameter binding of type {kind}: qcar reads SSV parameter sets only"),
+                ));
             }
             let prefix = binding.attribute("prefix").unwrap_or("");
             let mut values = match binding.attribute("source") {
                 Some(source) => self.external_ssv(binding, source)?,
-                None => match child(binding, "ParameterValues").and_then(|v| child(v, "ParameterSet")) {
-                    Some(set) => ssv::parameters(xml, set)?,
-                    None => Vec::new(),
-                },
+                None => {
+                    match child(binding, "ParameterValues").and_then(|v| child(v, "ParameterSet")) {
+                        Some(set) => ssv::parameters(xml, set)?,
+                        None => Vec::new(),
+                    }
+                }
             };
             for v in &mut values {
                 v.name = format!("{prefix}{}", v.name);
@@ -262,10 +283,17 @@ impl Reader<'_, '_> {
         Ok(out)
     }
 
-    fn external_ssv(&self, binding: Node, source: &str) -> Result<Vec<ParameterValue>, SystemFileError> {
+    fn external_ssv(
+        &self,
+        binding: Node,
+        source: &str,
+    ) -> Result<Vec<ParameterValue>, SystemFileError> {
         let path = self.source(binding, source)?;
         let text = std::fs::read_to_string(&path).map_err(|e| {
-            self.xml.error(binding, format!("cannot read the parameter set {}: {e}", path.display()))
+            self.xml.error(
+                binding,
+                format!("cannot read the parameter set {}: {e}", path.display()),
+            )
         })?;
         let doc = Document::parse(&text).map_err(|e| SystemFileError {
             file: path.clone(),
@@ -280,25 +308,40 @@ impl Reader<'_, '_> {
         ssv::parameters(&xml, root)
     }
 
-    fn connection(&mut self, c: Node, path: &str, subsystems: &[String]) -> Result<(), SystemFileError> {
+    fn connection(
+        &mut self,
+        c: Node,
+        path: &str,
+        subsystems: &[String],
+    ) -> Result<(), SystemFileError> {
         let xml = self.xml;
         let end = |element: Option<&str>, connector: &str| match element {
             None => Key::System(path.to_owned(), connector.to_owned()),
-            Some(e) if subsystems.iter().any(|s| s == e) => Key::System(join(path, e), connector.to_owned()),
+            Some(e) if subsystems.iter().any(|s| s == e) => {
+                Key::System(join(path, e), connector.to_owned())
+            }
             Some(e) => Key::Component(join(path, e), connector.to_owned()),
         };
-        let from = end(c.attribute("startElement"), xml.required(c, "startConnector")?);
+        let from = end(
+            c.attribute("startElement"),
+            xml.required(c, "startConnector")?,
+        );
         let to = end(c.attribute("endElement"), xml.required(c, "endConnector")?);
         let suppress = xml.boolean(c, "suppressUnitConversion")?.unwrap_or(false);
-        let transform = match elements(c).find(|e| e.tag_name().name().ends_with("Transformation")) {
-            Some(t) => transformation(xml, t)?,
-            None => Transform::Identity,
+        let found = elements(c).find(|e| e.tag_name().name().ends_with("Transformation"));
+        let (transform, items) = match found {
+            Some(t) if t.tag_name().name() == "EnumerationMappingTransformation" => {
+                (Transform::Identity, Some(item_names(xml, t)?))
+            }
+            Some(t) => (transformation(xml, t)?, None),
+            None => (Transform::Identity, None),
         };
         self.edges.push(Edge {
             from,
             to,
             transform,
             convert_units: !suppress,
+            items,
             line: xml.line(c),
         });
         Ok(())
@@ -311,7 +354,10 @@ impl Reader<'_, '_> {
         };
         self.flat.start = xml.number(experiment, "startTime")?;
         self.flat.stop = xml.number(experiment, "stopTime")?;
-        for annotation in experiment.descendants().filter(|n| n.tag_name().name() == "Annotation") {
+        for annotation in experiment
+            .descendants()
+            .filter(|n| n.tag_name().name() == "Annotation")
+        {
             match annotation.attribute("type") {
                 Some(QCAR_ANNOTATION) => self.qcar_annotation(annotation)?,
                 Some(OSP_ANNOTATION) => self.osp_annotation(annotation)?,
@@ -331,7 +377,12 @@ impl Reader<'_, '_> {
             None => self.flat.method,
             Some("gauss-seidel") => Some(Method::GaussSeidel),
             Some("jacobi") => Some(Method::Jacobi),
-            Some(other) => return Err(xml.error(e, format!("algorithm {other:?}: qcar has gauss-seidel and jacobi"))),
+            Some(other) => {
+                return Err(xml.error(
+                    e,
+                    format!("algorithm {other:?}: qcar has gauss-seidel and jacobi"),
+                ));
+            }
         };
         if let Some(inputs) = e.attribute("inputs") {
             self.flat.inputs = Some(SampledInputs {
@@ -351,10 +402,15 @@ impl Reader<'_, '_> {
             if a.tag_name().name() != "FixedStepAlgorithm" {
                 return Err(xml.error(
                     a,
-                    format!("OSP algorithm <{}>: qcar runs the fixed-step algorithm only", a.tag_name().name()),
+                    format!(
+                        "OSP algorithm <{}>: qcar runs the fixed-step algorithm only",
+                        a.tag_name().name()
+                    ),
                 ));
             }
-            let step = xml.number(a, "baseStepSize")?.or(xml.number(a, "stepSize")?);
+            let step = xml
+                .number(a, "baseStepSize")?
+                .or(xml.number(a, "stepSize")?);
             self.flat.step = step.or(self.flat.step);
             if self.flat.method.is_none() {
                 // libcosim's fixed-step algorithm steps every simulator in parallel from the
@@ -384,7 +440,10 @@ impl Reader<'_, '_> {
                 });
             };
             let variable = full[component.name.len() + 1..].to_owned();
-            component.starts.push(ParameterValue { name: variable, ..p });
+            component.starts.push(ParameterValue {
+                name: variable,
+                ..p
+            });
         }
         Ok(())
     }
@@ -402,13 +461,20 @@ impl Reader<'_, '_> {
         let units = ConnectorUnits {
             declared: &self.declared,
             definitions: &self.definitions,
-            sources: self.flat.components.iter().map(|c| (c.name.clone(), c.source.clone())).collect(),
+            sources: self
+                .flat
+                .components
+                .iter()
+                .map(|c| (c.name.clone(), c.source.clone()))
+                .collect(),
             fmus: Descriptions::default(),
         };
-        let links = wiring::resolve(&self.edges, &units, sampled).map_err(|(line, message)| SystemFileError {
-            file: self.flat.file.clone(),
-            line,
-            message,
+        let links = wiring::resolve(&self.edges, &units, sampled).map_err(|(line, message)| {
+            SystemFileError {
+                file: self.flat.file.clone(),
+                line,
+                message,
+            }
         })?;
         self.flat.links = links;
         Ok(self.flat)
@@ -424,6 +490,14 @@ struct ConnectorUnits<'r> {
 }
 
 impl Units for ConnectorUnits<'_> {
+    fn item_value(&self, key: &Key, item: &str) -> Option<i32> {
+        let Key::Component(component, variable) = key else {
+            return None;
+        };
+        self.fmus
+            .item_value(self.sources.get(component)?, variable, item)
+    }
+
     fn unit(&self, key: &Key) -> Option<(String, BaseUnit)> {
         if let Some(name) = self.declared.get(key) {
             if let Some(base) = self.definitions.get(name) {
@@ -456,18 +530,44 @@ fn transformation(xml: &Xml, t: Node) -> Result<Transform, SystemFileError> {
         },
         "IntegerMappingTransformation" => {
             let int = |e: Node, text: &str| {
-                text.trim().parse::<i32>().map(i64::from).map_err(|_| xml.error(e, format!("{text:?} is not an integer")))
+                text.trim()
+                    .parse::<i32>()
+                    .map(i64::from)
+                    .map_err(|_| xml.error(e, format!("{text:?} is not an integer")))
             };
-            Transform::Integer(entries(&int)?.into_iter().map(|(a, b)| (a as i32, b as i32)).collect())
+            Transform::Integer(
+                entries(&int)?
+                    .into_iter()
+                    .map(|(a, b)| (a as i32, b as i32))
+                    .collect(),
+            )
         }
         "BooleanMappingTransformation" => {
-            let boolean = |e: Node, text: &str| xml.parse_boolean(e, "map entry", text).map(i64::from);
-            Transform::Boolean(entries(&boolean)?.into_iter().map(|(a, b)| (a != 0, b != 0)).collect())
+            let boolean =
+                |e: Node, text: &str| xml.parse_boolean(e, "map entry", text).map(i64::from);
+            Transform::Boolean(
+                entries(&boolean)?
+                    .into_iter()
+                    .map(|(a, b)| (a != 0, b != 0))
+                    .collect(),
+            )
         }
         other => {
-            return Err(xml.error(t, format!("<{other}> is not supported (qcar has LinearTransformation, IntegerMappingTransformation and BooleanMappingTransformation)")));
+            return Err(xml.error(t, format!("<{other}> is not supported (qcar has the linear, Integer, Boolean and Enumeration mapping transformations)")));
         }
     })
+}
+
+/// The `MapEntry`s of an `ssc:EnumerationMappingTransformation`: item names.
+fn item_names(xml: &Xml, t: Node) -> Result<Vec<(String, String)>, SystemFileError> {
+    children(t, "MapEntry")
+        .map(|e| {
+            Ok((
+                xml.required(e, "source")?.to_owned(),
+                xml.required(e, "target")?.to_owned(),
+            ))
+        })
+        .collect()
 }
 
 /// libcosim's `osp:StepSizeHint value` on a component.

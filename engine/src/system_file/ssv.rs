@@ -8,7 +8,7 @@
 use roxmltree::Node;
 
 use super::error::SystemFileError;
-use super::xml::{Xml, children, child, elements};
+use super::xml::{Xml, child, children, elements};
 use crate::experiment::StartValue;
 
 /// One parameter of a set.
@@ -27,8 +27,7 @@ pub(super) fn parameters(xml: &Xml, set: Node) -> Result<Vec<ParameterValue>, Sy
     };
     for parameter in children(list, "Parameter") {
         let name = xml.required(parameter, "name")?;
-        let Some(typed) = elements(parameter).find(|e| e.tag_name().name() != "Annotations")
-        else {
+        let Some(typed) = elements(parameter).find(|e| e.tag_name().name() != "Annotations") else {
             return Err(xml.error(parameter, format!("parameter `{name}` has no value")));
         };
         out.push(ParameterValue {
@@ -45,7 +44,10 @@ fn value(xml: &Xml, name: &str, typed: Node) -> Result<StartValue, SystemFileErr
     Ok(match typed.tag_name().name() {
         "Real" => StartValue::Real(xml.parse_number(typed, "value", text)?),
         "Integer" => StartValue::Integer(text.trim().parse().map_err(|_| {
-            xml.error(typed, format!("parameter `{name}`: {text:?} is not an integer"))
+            xml.error(
+                typed,
+                format!("parameter `{name}`: {text:?} is not an integer"),
+            )
         })?),
         "Boolean" => StartValue::Boolean(xml.parse_boolean(typed, "value", text)?),
         "String" | "Enumeration" => StartValue::Text(text.to_owned()),

@@ -37,12 +37,16 @@ pub(super) struct Edge {
     pub transform: Transform,
     /// Convert between the two ends' units (unless `suppressUnitConversion`).
     pub convert_units: bool,
+    /// An `ssc:EnumerationMappingTransformation`: item names, resolved to values against the
+    /// enumeration types of the chain's two component ends.
+    pub items: Option<Vec<(String, String)>>,
     pub line: usize,
 }
 
-/// Each end's unit, where known.
+/// Each end's unit, where known, and the value of an enumeration item at a component end.
 pub(super) trait Units {
     fn unit(&self, key: &Key) -> Option<(String, BaseUnit)>;
+    fn item_value(&self, key: &Key, item: &str) -> Option<i32>;
 }
 
 /// The flat links: every chain of edges from a source (a component end, or a root input if
@@ -62,7 +66,17 @@ pub(super) fn resolve(
             continue;
         }
         let mut chain = vec![i];
-        follow(edges, units, &first.from, Transform::Identity, &mut chain, &mut links)?;
+        follow(
+            edges,
+            units,
+            &first.from,
+            Transform::Identity,
+            &mut chain,
+            &mut links,
+        )?;
+    }
+    for link in &mut links {
+        resolve_items(link, units)?;
     }
     Ok(links)
 }
@@ -81,15 +95,32 @@ fn follow(
     };
     let edge = &edges[last];
     let step = edge_transform(edge, units)?;
-    let transform = before
-        .then(&step)
-        .ok_or_else(|| (edge.line, "the transformations along this chain work on different types".to_owned()))?;
+    let transform = before.then(&step).ok_or_else(|| {
+        (
+            edge.line,
+            "the transformations along this chain work on different types".to_owned(),
+        )
+    })?;
+    let items = chain
+        .iter()
+        .filter_map(|&k| edges[k].items.clone())
+        .collect::<Vec<_>>();
+    if items.len() > 1 {
+        return Err((
+            edge.line,
+            "more than one enumeration mapping along this chain".to_owned(),
+        ));
+    }
     match &edge.to {
         Key::Component(..) => links.push(Link {
             from: source.flat_name(),
             to: edge.to.flat_name(),
             transform,
             line: edge.line,
+            items: items
+                .into_iter()
+                .next()
+                .map(|names| (source.clone(), edge.to.clone(), names)),
         }),
         Key::System(..) => {
             for (j, next) in edges.iter().enumerate() {
@@ -97,7 +128,10 @@ fn follow(
                     continue;
                 }
                 if chain.contains(&j) {
-                    return Err((next.line, "this connection closes a loop through system connectors".to_owned()));
+                    return Err((
+                        next.line,
+                        "this connection closes a loop through system connectors".to_owned(),
+                    ));
                 }
                 chain.push(j);
                 follow(edges, units, source, transform.clone(), chain, links)?;
@@ -108,12 +142,42 @@ fn follow(
     Ok(())
 }
 
+/// The enumeration mapping of `link` by item names, as a mapping of the two ends' values.
+fn resolve_items(link: &mut Link, units: &dyn Units) -> Result<(), (usize, String)> {
+    let Some((from, to, names)) = link.items.take() else {
+        return Ok(());
+    };
+    let mut map = Vec::with_capacity(names.len());
+    for (source, target) in &names {
+        let value = |key: &Key, item: &str| {
+            units.item_value(key, item).ok_or_else(|| {
+                (
+                    link.line,
+                    format!("`{}` has no enumeration item `{item}`", key.flat_name()),
+                )
+            })
+        };
+        map.push((value(&from, source)?, value(&to, target)?));
+    }
+    link.transform = link
+        .transform
+        .then(&Transform::Integer(map))
+        .ok_or_else(|| {
+            (
+                link.line,
+                "an enumeration mapping on a connection that is not an enumeration".to_owned(),
+            )
+        })?;
+    Ok(())
+}
+
 /// The edge's own transformation, then the conversion from its start's unit to its end's.
 fn edge_transform(edge: &Edge, units: &dyn Units) -> Result<Transform, (usize, String)> {
     if !edge.convert_units {
         return Ok(edge.transform.clone());
     }
-    let (Some((from_name, from)), Some((to_name, to))) = (units.unit(&edge.from), units.unit(&edge.to))
+    let (Some((from_name, from)), Some((to_name, to))) =
+        (units.unit(&edge.from), units.unit(&edge.to))
     else {
         return Ok(edge.transform.clone());
     };
@@ -130,7 +194,12 @@ fn edge_transform(edge: &Edge, units: &dyn Units) -> Result<Transform, (usize, S
             ),
         )
     })?;
-    edge.transform
-        .then(&convert)
-        .ok_or_else(|| (edge.line, format!("a unit conversion ({from_name} to {to_name}) on a connection that is not Real")))
+    edge.transform.then(&convert).ok_or_else(|| {
+        (
+            edge.line,
+            format!(
+                "a unit conversion ({from_name} to {to_name}) on a connection that is not Real"
+            ),
+        )
+    })
 }

@@ -65,7 +65,10 @@ impl<'a> Xml<'a> {
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(self.error(node, format!("<{}> {what} must be finite", node.tag_name().name())))
+            Err(self.error(
+                node,
+                format!("<{}> {what} must be finite", node.tag_name().name()),
+            ))
         }
     }
 
@@ -76,20 +79,31 @@ impl<'a> Xml<'a> {
             .transpose()
     }
 
-    pub fn parse_boolean(&self, node: Node, what: &str, text: &str) -> Result<bool, SystemFileError> {
+    pub fn parse_boolean(
+        &self,
+        node: Node,
+        what: &str,
+        text: &str,
+    ) -> Result<bool, SystemFileError> {
         match text.trim() {
             "true" | "1" => Ok(true),
             "false" | "0" => Ok(false),
             _ => Err(self.error(
                 node,
-                format!("<{}> {what} = {text:?} is not a boolean", node.tag_name().name()),
+                format!(
+                    "<{}> {what} = {text:?} is not a boolean",
+                    node.tag_name().name()
+                ),
             )),
         }
     }
 }
 
 /// The element children of `node` whose local name is `name`.
-pub(super) fn children<'a, 'i>(node: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item = Node<'a, 'i>> {
+pub(super) fn children<'a, 'i>(
+    node: Node<'a, 'i>,
+    name: &'a str,
+) -> impl Iterator<Item = Node<'a, 'i>> {
     node.children()
         .filter(move |c| c.is_element() && c.tag_name().name() == name)
 }

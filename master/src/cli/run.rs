@@ -63,7 +63,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         experiment.stop_time = stop;
     }
     if let Some(step) = args.step {
-        anyhow::ensure!(step.is_finite() && step > 0.0, "--step must be > 0 s, not {step}");
+        anyhow::ensure!(
+            step.is_finite() && step > 0.0,
+            "--step must be > 0 s, not {step}"
+        );
         experiment.step = step;
     }
     if let Some(algorithm) = args.algorithm {
