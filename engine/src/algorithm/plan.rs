@@ -60,6 +60,9 @@ fn as_strs(buffer: &[String]) -> Vec<&str> {
     buffer.iter().map(String::as_str).collect()
 }
 
+// The Set variant is the larger by its transformation lists; a plan has a few stages, built
+// once, so boxing it would only add an indirection to every exchange.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum Batches {
     Get {

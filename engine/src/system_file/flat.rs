@@ -36,12 +36,15 @@ pub(super) struct Link {
     pub line: usize,
     /// An enumeration mapping by item names, still to be resolved against the two ends (an
     /// SSP detail; `None` once resolved).
-    pub items: Option<(
-        super::wiring::Key,
-        super::wiring::Key,
-        Vec<(String, String)>,
-    )>,
+    pub items: Option<ItemMapping>,
 }
+
+/// An enumeration mapping by item names between two ends, before it is resolved.
+pub(super) type ItemMapping = (
+    super::wiring::Key,
+    super::wiring::Key,
+    Vec<(String, String)>,
+);
 
 /// The system inputs qcar's own export samples into a CSV (`road.zr`, ...): read back as
 /// table participants named by the part before the dot, so the results name them as the TOML

@@ -49,16 +49,14 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
         match e.tag_name().name() {
             "StartTime" => flat.start = Some(xml.parse_number(e, "StartTime", text(e))?),
             "BaseStepSize" => flat.step = Some(xml.parse_number(e, "BaseStepSize", text(e))?),
-            "Algorithm" => {
-                if !text(e).eq_ignore_ascii_case("fixedStep") {
-                    return Err(xml.error(
-                        e,
-                        format!(
-                            "algorithm {:?}: qcar runs the fixed-step algorithm only",
-                            text(e)
-                        ),
-                    ));
-                }
+            "Algorithm" if !text(e).eq_ignore_ascii_case("fixedStep") => {
+                return Err(xml.error(
+                    e,
+                    format!(
+                        "algorithm {:?}: qcar runs the fixed-step algorithm only",
+                        text(e)
+                    ),
+                ));
             }
             "Simulators" => {
                 for s in children(e, "Simulator") {

@@ -499,10 +499,10 @@ impl Units for ConnectorUnits<'_> {
     }
 
     fn unit(&self, key: &Key) -> Option<(String, BaseUnit)> {
-        if let Some(name) = self.declared.get(key) {
-            if let Some(base) = self.definitions.get(name) {
-                return Some((name.clone(), base.clone()));
-            }
+        if let Some(name) = self.declared.get(key)
+            && let Some(base) = self.definitions.get(name)
+        {
+            return Some((name.clone(), base.clone()));
         }
         let Key::Component(component, variable) = key else {
             return None;
