@@ -31,6 +31,7 @@ pub mod dcp;
 pub mod experiment;
 pub mod importer;
 pub mod input;
+pub mod isolate;
 pub mod loader;
 pub mod pacer;
 pub mod participant;

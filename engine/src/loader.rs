@@ -7,12 +7,27 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::importer::{Fmu, ImportError, InstanceOptions};
+use crate::isolate::{self, HostCommand, Isolated};
 use crate::participant::Participant;
 
 /// Where the `fmu` kind gets its participants: the importer ([`Loader`]), or mocks in tests.
 pub trait FmuLoader: Sync {
     /// An instance named `instance` of the FMU at `path`.
     fn load(&self, instance: &str, path: &Path) -> Result<Box<dyn Participant>, String>;
+
+    /// The same instance in a child process ([`crate::isolate`]), each call waiting at most
+    /// `call_timeout`. Loaders that cannot isolate (mocks) say so.
+    fn load_isolated(
+        &self,
+        instance: &str,
+        path: &Path,
+        _call_timeout: Option<std::time::Duration>,
+    ) -> Result<Box<dyn Participant>, String> {
+        Err(format!(
+            "`{instance}` ({}) cannot be isolated: this loader has no child process to put it in",
+            path.display()
+        ))
+    }
 }
 
 /// Any function of (instance, path) is a loader, so tests can stand mocks in for FMUs.
@@ -121,5 +136,28 @@ impl FmuLoader for Loader {
             .instantiate(instance, &self.options)
             .map_err(|e| e.to_string())?;
         Ok(Box::new(instance))
+    }
+
+    /// Opens and validates the FMU here (its warnings shown once), then lets a child process
+    /// instantiate the unpacked folder; the folder lives as long as the child.
+    fn load_isolated(
+        &self,
+        instance: &str,
+        path: &Path,
+        call_timeout: Option<std::time::Duration>,
+    ) -> Result<Box<dyn Participant>, String> {
+        let path = self.path_for(instance, path);
+        let fmu = self.open(path).map_err(|e| e.to_string())?;
+        fmu.check().map_err(|e| e.to_string())?;
+        let host = HostCommand {
+            program: isolate::host_program()?,
+            args: isolate::host::fmu_args(fmu.root(), instance, &self.options, self.strict),
+            fmu: path.display().to_string(),
+            instance: instance.to_owned(),
+            call_timeout,
+            call_prefix: "fmi2",
+        };
+        let keep: Arc<dyn std::any::Any + Send + Sync> = fmu;
+        Ok(Box::new(Isolated::spawn(host, Some(keep))?))
     }
 }

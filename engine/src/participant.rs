@@ -5,10 +5,11 @@
 //! between participants and advance them in time, so a new kind of participant needs no change in
 //! any algorithm.
 
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// The base type of a port, as in FMI 2.0 (enumerations travel as integers).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PortType {
     Real,
     Integer,
@@ -19,14 +20,14 @@ pub enum PortType {
 }
 
 /// One item of an enumeration type: its name and the integer that stands for it.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct EnumerationItem {
     pub name: String,
     pub value: i32,
 }
 
 /// Whether a port is read from or written to the participant during a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Direction {
     Input,
     Output,
@@ -38,7 +39,7 @@ pub enum Direction {
 }
 
 /// One named, typed value of a participant.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Port {
     pub name: String,
     pub direction: Direction,
@@ -52,7 +53,7 @@ pub struct Port {
 }
 
 /// What a participant did with a requested step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum StepOutcome {
     /// The step was taken completely.
     Completed,
@@ -79,6 +80,19 @@ pub enum ParticipantError {
         participant: String,
         kind: PortType,
         reference: u32,
+    },
+    /// The participant's process died or stopped answering (an isolated FMU, see
+    /// [`crate::isolate`]): `Crash: fmi2DoStep at t = 0.5 s: killed by SIGSEGV`.
+    #[error("{participant}: Crash: {call} at t = {time} s: {cause} ({fmu})")]
+    Crashed {
+        participant: String,
+        /// The FMU (its file), as the user named it.
+        fmu: String,
+        /// The FMI function the child was in, as `fmi2DoStep`.
+        call: String,
+        time: f64,
+        /// `killed by SIGSEGV`, `exited with status 3`, `no answer within 10 s ...`.
+        cause: String,
     },
     #[error("{participant}: {message}")]
     Other {

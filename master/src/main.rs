@@ -65,6 +65,11 @@ fn parse() -> Result<Cli, clap::Error> {
 }
 
 fn main() -> std::process::ExitCode {
+    // The hidden child of an isolated FMU (engine::isolate): not a command for people.
+    let mut raw = std::env::args_os().skip(1);
+    if raw.next().is_some_and(|a| a == engine::isolate::host::SUBCOMMAND) {
+        return engine::isolate::host::main(raw);
+    }
     let cli = match parse() {
         Ok(cli) => cli,
         Err(error) => return exit::usage(&error),
@@ -93,9 +98,22 @@ fn main() -> std::process::ExitCode {
         }
         Err(error) => {
             master::eprintln_or_drop!("error: {}", chain(&error));
-            std::process::ExitCode::from(exit::ERROR)
+            match crashed(&error) {
+                true => std::process::ExitCode::from(exit::CRASHED),
+                false => std::process::ExitCode::from(exit::ERROR),
+            }
         }
     }
+}
+
+/// Whether the run ended because an isolated FMU's process died or hung.
+fn crashed(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        matches!(
+            cause.downcast_ref::<engine::participant::ParticipantError>(),
+            Some(engine::participant::ParticipantError::Crashed { .. })
+        )
+    })
 }
 
 /// The error and its causes, each cause only once: many error types repeat their cause in their

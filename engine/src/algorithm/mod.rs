@@ -114,7 +114,7 @@ fn participant_failure(
     source: &ParticipantError,
 ) -> String {
     match source {
-        ParticipantError::Call { .. } => source.to_string(),
+        ParticipantError::Call { .. } | ParticipantError::Crashed { .. } => source.to_string(),
         _ => format!("{call} of `{participant}` failed at t = {time} s: {source}"),
     }
 }

@@ -16,6 +16,7 @@ use serde::de::{DeserializeOwned, IntoDeserializer};
 
 use super::error::ErrorKind;
 use super::start::StartValue;
+use crate::isolate::Isolation;
 use crate::loader::FmuLoader;
 use crate::participant::Participant;
 
@@ -37,11 +38,22 @@ pub struct Environment<'a> {
     /// The communication step of the participant being built, in s (None outside an
     /// experiment).
     pub step: Option<f64>,
+    /// Which FMU participants run in a child process, and their call timeout.
+    pub isolation: Isolation,
 }
 
 impl<'a> Environment<'a> {
     pub fn new(fmus: &'a dyn FmuLoader) -> Self {
-        Self { fmus, step: None }
+        Self {
+            fmus,
+            step: None,
+            isolation: Isolation::default(),
+        }
+    }
+
+    /// The same environment isolating FMUs as `isolation` says.
+    pub fn with_isolation(self, isolation: Isolation) -> Self {
+        Self { isolation, ..self }
     }
 
     /// The same environment for a participant stepping every `step` s.

@@ -8,6 +8,9 @@ pub const OK: u8 = 0;
 pub const ERROR: u8 = 1;
 /// An FMU refused a step (fmi2Discard) and the run ended there; results up to then are complete.
 pub const ENDED_EARLY: u8 = 2;
+/// An FMU crashed (its process died or hung and was killed; `isolate`); results up to the last
+/// completed step are kept.
+pub const CRASHED: u8 = 3;
 /// The command line is wrong.
 pub const USAGE: u8 = 64;
 /// Interrupted (Ctrl-C); the rows written so far are flushed and complete.
@@ -19,6 +22,8 @@ Exit codes:
   0    success
   1    error (the message names the FMU, call and time; results so far are kept)
   2    an FMU discarded a step and the run ended there (results up to then are complete)
+  3    an FMU crashed or hung (isolated: --isolate or isolate = true; the message names the
+       FMU, call, time and signal; results up to the last completed step are kept)
   64   usage error (unknown flag, missing value ...)
   130  interrupted (Ctrl-C; the rows written so far are flushed)";
 

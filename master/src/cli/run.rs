@@ -12,6 +12,7 @@ use anyhow::Context;
 
 use engine::algorithm::{self, Layout, Observer, ObserverError, RunInfo, Values, Wanted};
 use engine::experiment::{Assembled, Environment, Experiment};
+use engine::isolate::Isolation;
 use engine::loader::Loader;
 use engine::pacer::Pacer;
 use engine::results::CsvWriter;
@@ -36,6 +37,14 @@ pub struct Args {
     /// impossible is refused, the rest is a warning).
     #[arg(long)]
     pub strict: bool,
+    /// Run every FMU in a child process (as `isolate = true` on each): one that crashes or hangs
+    /// ends the run with a report (exit code 3) and the rows so far.
+    #[arg(long)]
+    pub isolate: bool,
+    /// The longest wait for one call of an isolated FMU in s, unless its `call_timeout` says
+    /// otherwise (off with --real-time: the pacer owns the deadline).
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub call_timeout: f64,
 }
 
 /// Runs `qcar run`.
@@ -48,7 +57,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let Assembled {
         mut system,
         settings,
-    } = experiment.assemble(&Environment::new(&Loader::default().strict(args.strict)))?;
+    } = experiment.assemble(&environment(args, &Loader::default().strict(args.strict))?)?;
     // Settings and schedule (an algebraic loop) are checked before the results file is touched.
     algorithm::prepare(&system, &settings)?;
     let output = args
@@ -104,6 +113,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Err(error) => Err(error).with_context(|| kept_results(&output, progress.last_time)),
     }
+}
+
+/// Where the FMUs come from and which run in a child process.
+fn environment<'a>(args: &Args, loader: &'a Loader) -> anyhow::Result<Environment<'a>> {
+    let call_timeout = engine::isolate::timeout_from_seconds(args.call_timeout)
+        .map_err(|e| anyhow::anyhow!("--call-timeout: {e}"))?;
+    Ok(Environment::new(loader).with_isolation(Isolation {
+        all: args.isolate,
+        call_timeout: Some(call_timeout),
+        real_time: args.real_time.is_some(),
+    }))
 }
 
 /// `qcar run X.fmu` is a natural first try; say which command runs one FMU instead of failing

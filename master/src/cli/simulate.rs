@@ -22,7 +22,7 @@ use engine::algorithm::{self, Layout, Method, Observer, ObserverError, RunInfo, 
 use engine::experiment::{StartValue, set_start_value};
 use engine::importer::InstanceOptions;
 use engine::input::{InputTable, TableSource};
-use engine::loader::Loader;
+use engine::loader::{FmuLoader, Loader};
 use engine::participant::{Direction, Participant};
 use engine::results::CsvWriter;
 use engine::system::System;
@@ -71,6 +71,14 @@ pub struct Args {
     /// run impossible is refused, the rest is a warning).
     #[arg(long)]
     pub strict: bool,
+    /// Run the FMU in a child process: if it crashes or hangs, the run ends with a report (exit
+    /// code 3) and the rows so far, instead of taking qcar down.
+    #[arg(long)]
+    pub isolate: bool,
+    /// With --isolate: the longest wait for one FMI call in s, after which the FMU's process is
+    /// killed and the run ends as after a crash.
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub call_timeout: f64,
 }
 
 /// What a finished run did.
@@ -144,11 +152,20 @@ pub fn simulate(args: &Args) -> anyhow::Result<Summary> {
     let md = fmu.description();
     let grid = Grid::new(args, md)?;
     let name = fmu.co_simulation()?.model_identifier.clone();
-    let mut instance = fmu.instantiate(&name, &options)?;
-    let recorded = recorded_variables(&instance, &args.output_variables)?;
-    apply_start_values(&mut instance, &name, &args.start_values)?;
+    let mut instance: Box<dyn Participant> = match args.isolate {
+        true => {
+            let timeout = engine::isolate::timeout_from_seconds(args.call_timeout)
+                .map_err(|e| anyhow::anyhow!("--call-timeout: {e}"))?;
+            loader
+                .load_isolated(&name, &args.fmu, Some(timeout))
+                .map_err(anyhow::Error::msg)?
+        }
+        false => Box::new(fmu.instantiate(&name, &options)?),
+    };
+    let recorded = recorded_variables(instance.as_ref(), &args.output_variables)?;
+    apply_start_values(instance.as_mut(), &name, &args.start_values)?;
     let mut system = System::new();
-    system.add(Box::new(instance))?;
+    system.add(instance)?;
     if let Some(path) = &args.input_file {
         let source = input_source(&system, md, &name, path)?;
         let signals: Vec<String> = source.ports().iter().map(|p| p.name.clone()).collect();

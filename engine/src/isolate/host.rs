@@ -1,0 +1,398 @@
+//! The child's side: `qcar __fmu-host --fmu PATH --instance NAME ... --channel FILE --parent
+//! PID` builds the participant, then serves the parent's requests until told to exit (or until
+//! the parent is gone). Whatever the FMU does to this process, the parent lives on.
+
+use std::ffi::OsString;
+use std::fs::OpenOptions;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+use super::channel::{CAPACITY, Channel, Field, Side};
+use super::os;
+use super::protocol::{COMPLETED, DISCARDED, Hello, Op, Status, TERMINATED, WireError};
+use crate::importer::{Fmu, InstanceOptions};
+use crate::participant::{Participant, ParticipantError, Snapshot, StepOutcome};
+
+/// The hidden subcommand the parent starts its children with.
+pub const SUBCOMMAND: &str = "__fmu-host";
+
+/// How often an idle child looks whether its parent is still there.
+const SLICE: Duration = Duration::from_millis(200);
+
+/// What the child was asked to build and where to talk.
+#[derive(Debug, Default)]
+struct HostArgs {
+    channel: Option<PathBuf>,
+    parent: Option<u32>,
+    fmu: Option<PathBuf>,
+    instance: Option<String>,
+    logging_on: bool,
+    tolerance: Option<f64>,
+    strict: bool,
+}
+
+/// The arguments that make `qcar __fmu-host` build an FMI 2 instance (the channel and parent
+/// are added by the proxy).
+pub fn fmu_args(
+    root: &std::path::Path,
+    instance: &str,
+    options: &InstanceOptions,
+    strict: bool,
+) -> Vec<OsString> {
+    let mut args: Vec<OsString> = vec![
+        SUBCOMMAND.into(),
+        "--fmu".into(),
+        root.into(),
+        "--instance".into(),
+        instance.into(),
+    ];
+    if options.logging_on {
+        args.push("--logging-on".into());
+    }
+    if let Some(tolerance) = options.tolerance {
+        args.push("--tolerance".into());
+        args.push(tolerance.to_string().into());
+    }
+    if strict {
+        args.push("--strict".into());
+    }
+    args
+}
+
+/// Runs the host with the arguments after the subcommand. Exits 0 when told to, 1 when it could
+/// not start (the parent sees the exit and reports it).
+pub fn main(args: impl Iterator<Item = OsString>) -> ExitCode {
+    os::ignore_interrupt();
+    match run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            crate::eprintln_or_drop!("qcar {SUBCOMMAND}: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: impl Iterator<Item = OsString>) -> Result<(), String> {
+    let args = parse(args)?;
+    let parent = args.parent.ok_or("--parent is missing")?;
+    os::die_with_parent(parent).map_err(|e| e.to_string())?;
+    let path = args.channel.as_ref().ok_or("--channel is missing")?;
+    let file = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+    let channel = Channel::open(&file, Side::Child).map_err(|e| e.to_string())?;
+    drop(file);
+    let alive = || std::os::unix::process::parent_id() == parent;
+    if !channel.receive(None, SLICE, alive) {
+        return Err("the parent is gone".to_owned());
+    }
+    let mut participant = match build(&args) {
+        Ok(participant) => participant,
+        Err(message) => {
+            refuse(&channel, &message);
+            return Err(message);
+        }
+    };
+    hello(&channel, participant.as_ref());
+    serve(&channel, participant.as_mut(), alive);
+    drop(participant);
+    // The participant is freed: now the parent may go on.
+    channel.set(Field::Status, Status::Ok as u32);
+    channel.send();
+    Ok(())
+}
+
+fn parse(mut args: impl Iterator<Item = OsString>) -> Result<HostArgs, String> {
+    let mut parsed = HostArgs::default();
+    while let Some(flag) = args.next() {
+        let flag = flag.to_string_lossy().into_owned();
+        let mut value = || args.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--channel" => parsed.channel = Some(value()?.into()),
+            "--fmu" => parsed.fmu = Some(value()?.into()),
+            "--instance" => parsed.instance = Some(value()?.to_string_lossy().into_owned()),
+            "--parent" => parsed.parent = Some(number(&value()?)?),
+            "--tolerance" => parsed.tolerance = Some(number(&value()?)?),
+            "--logging-on" => parsed.logging_on = true,
+            "--strict" => parsed.strict = true,
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    Ok(parsed)
+}
+
+fn number<T: std::str::FromStr>(text: &OsString) -> Result<T, String> {
+    let text = text.to_string_lossy();
+    text.parse().map_err(|_| format!("{text:?} is not a number"))
+}
+
+/// The participant the parent asked for: an FMI 2 instance of the (unpacked) FMU. The parent
+/// validated it and showed its warnings already.
+fn build(args: &HostArgs) -> Result<Box<dyn Participant>, String> {
+    let path = args.fmu.as_ref().ok_or("--fmu is missing")?;
+    let instance = args.instance.as_deref().ok_or("--instance is missing")?;
+    let fmu = Fmu::open(path)
+        .map_err(|e| e.to_string())?
+        .for_run(args.strict);
+    let options = InstanceOptions {
+        logging_on: args.logging_on,
+        tolerance: args.tolerance,
+        ..InstanceOptions::default()
+    };
+    let participant = fmu
+        .instantiate(instance, &options)
+        .map_err(|e| e.to_string())?;
+    Ok(Box::new(participant))
+}
+
+fn refuse(channel: &Channel, message: &str) {
+    let _ = channel.write_bytes(message.as_bytes());
+    channel.set(Field::Status, Status::Refused as u32);
+    channel.send();
+}
+
+fn hello(channel: &Channel, participant: &dyn Participant) {
+    let ports = participant.ports().to_vec();
+    let enumerations = (0..ports.len())
+        .filter_map(|i| participant.enumeration(i).map(|items| (i, items.to_vec())))
+        .collect();
+    let hello = Hello {
+        name: participant.name().to_owned(),
+        ports,
+        enumerations,
+        can_save_state: participant.can_save_state(),
+    };
+    match postcard::to_allocvec(&hello) {
+        Ok(bytes) if channel.write_bytes(&bytes).is_ok() => {
+            channel.set(Field::Status, Status::Ok as u32);
+            channel.send();
+        }
+        _ => refuse(channel, "the FMU's description does not fit the shared memory"),
+    }
+}
+
+/// Answers requests until [`Op::Exit`] or until the parent is gone.
+fn serve(channel: &Channel, participant: &mut dyn Participant, alive: impl Fn() -> bool) {
+    let mut buffers = Buffers::default();
+    loop {
+        if !channel.receive(None, SLICE, &alive) {
+            return;
+        }
+        if let Some(time) = channel.point() {
+            participant.communication_point(time);
+        }
+        let op = Op::from_code(channel.get(Field::Op));
+        if op == Some(Op::Exit) {
+            return;
+        }
+        let result = match op {
+            Some(op) => match carried_sets(channel, participant, &mut buffers) {
+                Ok(None) => {
+                    channel.set(Field::Current, op as u32);
+                    answer(channel, participant, op, &mut buffers)
+                }
+                Ok(Some(error)) => failed(channel, &error),
+                Err(refusal) => Err(refusal),
+            },
+            None => Err(Refusal("unknown operation".to_owned())),
+        };
+        match result {
+            Ok(status) => channel.set(Field::Status, status as u32),
+            Err(Refusal(message)) => {
+                let _ = channel.write_bytes(message.as_bytes());
+                channel.set(Field::Status, Status::Refused as u32);
+            }
+        }
+        channel.send();
+    }
+}
+
+/// Applies the sets carried with the request (reals, integers, booleans), before the request;
+/// a set that fails is the answer.
+fn carried_sets(
+    channel: &Channel,
+    participant: &mut dyn Participant,
+    buffers: &mut Buffers,
+) -> Result<Option<ParticipantError>, Refusal> {
+    let reals = channel.get(Field::PresetReals) as usize;
+    let integers = channel.get(Field::PresetIntegers) as usize;
+    let booleans = channel.get(Field::PresetBooleans) as usize;
+    if reals + integers + booleans > CAPACITY {
+        return Err(Refusal(format!("more than {CAPACITY} carried sets")));
+    }
+    let refs = channel.preset_refs();
+    let values = channel.preset_values();
+    let load = |slots: &[std::sync::atomic::AtomicU64], i: usize| slots[i].load(Ordering::Relaxed);
+    let mut start = 0;
+    for (count, op) in [(reals, Op::SetReal), (integers, Op::SetInteger), (booleans, Op::SetBoolean)] {
+        if count == 0 {
+            continue;
+        }
+        let range = start..start + count;
+        start += count;
+        buffers.refs.clear();
+        buffers.refs.extend(range.clone().map(|i| load(refs, i) as u32));
+        channel.set(Field::Current, op as u32);
+        let result = match op {
+            Op::SetReal => {
+                buffers.reals.clear();
+                buffers.reals.extend(range.map(|i| f64::from_bits(load(values, i))));
+                participant.set_real(&buffers.refs, &buffers.reals)
+            }
+            Op::SetInteger => {
+                buffers.integers.clear();
+                buffers.integers.extend(range.map(|i| load(values, i) as u32 as i32));
+                participant.set_integer(&buffers.refs, &buffers.integers)
+            }
+            _ => {
+                buffers.booleans.clear();
+                buffers.booleans.extend(range.map(|i| load(values, i) != 0));
+                participant.set_boolean(&buffers.refs, &buffers.booleans)
+            }
+        };
+        if let Err(error) = result {
+            return Ok(Some(error));
+        }
+    }
+    Ok(None)
+}
+
+/// A request that made no sense.
+struct Refusal(String);
+
+/// The participant failed: its error goes back as the answer (not a refusal).
+fn failed(channel: &Channel, error: &ParticipantError) -> Result<Status, Refusal> {
+    let bytes = postcard::to_allocvec(&WireError::from(error))
+        .map_err(|e| Refusal(format!("cannot encode the error: {e}")))?;
+    channel
+        .write_bytes(&bytes)
+        .map_err(|_| Refusal(error.to_string()))?;
+    Ok(Status::Failed)
+}
+
+/// Reused between requests, so the hot path does not allocate.
+#[derive(Default)]
+struct Buffers {
+    refs: Vec<u32>,
+    reals: Vec<f64>,
+    integers: Vec<i32>,
+    booleans: Vec<bool>,
+}
+
+fn answer(
+    channel: &Channel,
+    participant: &mut dyn Participant,
+    op: Op,
+    buffers: &mut Buffers,
+) -> Result<Status, Refusal> {
+    let count = channel.get(Field::Count) as usize;
+    if count > CAPACITY {
+        return Err(Refusal(format!("{count} references exceed {CAPACITY}")));
+    }
+    let refs = &mut buffers.refs;
+    refs.clear();
+    refs.extend(
+        channel.refs()[..count]
+            .iter()
+            .map(|s| s.load(Ordering::Relaxed) as u32),
+    );
+    let values = &channel.values()[..count];
+    let load = |i: usize| values[i].load(Ordering::Relaxed);
+    let result: Result<(), ParticipantError> = match op {
+        Op::Initialize => {
+            let (start, stop) = channel.time();
+            participant.initialize(start, (count == 1).then_some(stop))
+        }
+        Op::SetReal => {
+            buffers.reals.clear();
+            buffers.reals.extend((0..count).map(|i| f64::from_bits(load(i))));
+            participant.set_real(refs, &buffers.reals)
+        }
+        Op::GetReal => {
+            buffers.reals.clear();
+            buffers.reals.resize(count, 0.0);
+            let r = participant.get_real(refs, &mut buffers.reals);
+            store(values, buffers.reals.iter().map(|v| v.to_bits()));
+            r
+        }
+        Op::SetInteger => {
+            buffers.integers.clear();
+            buffers.integers.extend((0..count).map(|i| load(i) as u32 as i32));
+            participant.set_integer(refs, &buffers.integers)
+        }
+        Op::GetInteger => {
+            buffers.integers.clear();
+            buffers.integers.resize(count, 0);
+            let r = participant.get_integer(refs, &mut buffers.integers);
+            store(values, buffers.integers.iter().map(|v| u64::from(*v as u32)));
+            r
+        }
+        Op::SetBoolean => {
+            buffers.booleans.clear();
+            buffers.booleans.extend((0..count).map(|i| load(i) != 0));
+            participant.set_boolean(refs, &buffers.booleans)
+        }
+        Op::GetBoolean => {
+            buffers.booleans.clear();
+            buffers.booleans.resize(count, false);
+            let r = participant.get_boolean(refs, &mut buffers.booleans);
+            store(values, buffers.booleans.iter().map(|v| u64::from(*v)));
+            r
+        }
+        Op::SetString => {
+            let texts: Vec<String> = postcard::from_bytes(&channel.read_bytes())
+                .map_err(|e| Refusal(format!("unreadable strings: {e}")))?;
+            let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
+            participant.set_string(refs, &texts)
+        }
+        Op::GetString => {
+            let mut texts = vec![String::new(); count];
+            let r = participant.get_string(refs, &mut texts);
+            if r.is_ok() {
+                let bytes = postcard::to_allocvec(&texts).map_err(|e| Refusal(e.to_string()))?;
+                channel
+                    .write_bytes(&bytes)
+                    .map_err(|room| Refusal(format!("the strings exceed {room} bytes")))?;
+            }
+            r
+        }
+        Op::DoStep => {
+            let (time, step) = channel.time();
+            participant.do_step(time, step).map(|outcome| {
+                let code = match outcome {
+                    StepOutcome::Completed => COMPLETED,
+                    StepOutcome::Discarded => DISCARDED,
+                    StepOutcome::Terminated { at } => {
+                        channel.set_result(at);
+                        TERMINATED
+                    }
+                };
+                channel.set(Field::Count, code);
+            })
+        }
+        Op::Terminate => participant.terminate(),
+        Op::SaveState => participant.save_state().and_then(|snapshot| {
+            channel.write_bytes(&snapshot.0).map_err(|room| ParticipantError::Other {
+                participant: participant.name().to_owned(),
+                message: format!("the saved state exceeds the {room} bytes of shared memory"),
+            })
+        }),
+        Op::RestoreState => participant.restore_state(&Snapshot(channel.read_bytes())),
+        Op::CommunicationPoint => Ok(()),
+        Op::Hello | Op::Exit => return Err(Refusal("out of order".to_owned())),
+    };
+    match result {
+        Ok(()) => Ok(Status::Ok),
+        Err(error) => failed(channel, &error),
+    }
+}
+
+fn store(slots: &[std::sync::atomic::AtomicU64], bits: impl Iterator<Item = u64>) {
+    for (slot, b) in slots.iter().zip(bits) {
+        slot.store(b, Ordering::Relaxed);
+    }
+}
