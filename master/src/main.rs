@@ -67,7 +67,10 @@ fn parse() -> Result<Cli, clap::Error> {
 fn main() -> std::process::ExitCode {
     // The hidden child of an isolated FMU (engine::isolate): not a command for people.
     let mut raw = std::env::args_os().skip(1);
-    if raw.next().is_some_and(|a| a == engine::isolate::host::SUBCOMMAND) {
+    if raw
+        .next()
+        .is_some_and(|a| a == engine::isolate::host::SUBCOMMAND)
+    {
         return engine::isolate::host::main(raw);
     }
     let cli = match parse() {
@@ -108,11 +111,18 @@ fn main() -> std::process::ExitCode {
 
 /// Whether the run ended because an isolated FMU's process died or hung.
 fn crashed(error: &anyhow::Error) -> bool {
+    use engine::algorithm::RunError;
+    use engine::participant::ParticipantError;
+    let is_crash = |e: &ParticipantError| matches!(e, ParticipantError::Crashed { .. });
     error.chain().any(|cause| {
-        matches!(
-            cause.downcast_ref::<engine::participant::ParticipantError>(),
-            Some(engine::participant::ParticipantError::Crashed { .. })
-        )
+        // The run's error holds the participant's boxed, so look through it as well.
+        let run = match cause.downcast_ref::<RunError>() {
+            Some(RunError::Participant { source, .. }) => is_crash(source),
+            _ => false,
+        };
+        run || cause
+            .downcast_ref::<ParticipantError>()
+            .is_some_and(is_crash)
     })
 }
 

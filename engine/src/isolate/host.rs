@@ -127,7 +127,8 @@ fn parse(mut args: impl Iterator<Item = OsString>) -> Result<HostArgs, String> {
 
 fn number<T: std::str::FromStr>(text: &OsString) -> Result<T, String> {
     let text = text.to_string_lossy();
-    text.parse().map_err(|_| format!("{text:?} is not a number"))
+    text.parse()
+        .map_err(|_| format!("{text:?} is not a number"))
 }
 
 /// The participant the parent asked for: an FMI 2 instance of the (unpacked) FMU. The parent
@@ -171,7 +172,10 @@ fn hello(channel: &Channel, participant: &dyn Participant) {
             channel.set(Field::Status, Status::Ok as u32);
             channel.send();
         }
-        _ => refuse(channel, "the FMU's description does not fit the shared memory"),
+        _ => refuse(
+            channel,
+            "the FMU's description does not fit the shared memory",
+        ),
     }
 }
 
@@ -182,6 +186,7 @@ fn serve(channel: &Channel, participant: &mut dyn Participant, alive: impl Fn() 
         if !channel.receive(None, SLICE, &alive) {
             return;
         }
+
         if let Some(time) = channel.point() {
             participant.communication_point(time);
         }
@@ -228,24 +233,34 @@ fn carried_sets(
     let values = channel.preset_values();
     let load = |slots: &[std::sync::atomic::AtomicU64], i: usize| slots[i].load(Ordering::Relaxed);
     let mut start = 0;
-    for (count, op) in [(reals, Op::SetReal), (integers, Op::SetInteger), (booleans, Op::SetBoolean)] {
+    for (count, op) in [
+        (reals, Op::SetReal),
+        (integers, Op::SetInteger),
+        (booleans, Op::SetBoolean),
+    ] {
         if count == 0 {
             continue;
         }
         let range = start..start + count;
         start += count;
         buffers.refs.clear();
-        buffers.refs.extend(range.clone().map(|i| load(refs, i) as u32));
+        buffers
+            .refs
+            .extend(range.clone().map(|i| load(refs, i) as u32));
         channel.set(Field::Current, op as u32);
         let result = match op {
             Op::SetReal => {
                 buffers.reals.clear();
-                buffers.reals.extend(range.map(|i| f64::from_bits(load(values, i))));
+                buffers
+                    .reals
+                    .extend(range.map(|i| f64::from_bits(load(values, i))));
                 participant.set_real(&buffers.refs, &buffers.reals)
             }
             Op::SetInteger => {
                 buffers.integers.clear();
-                buffers.integers.extend(range.map(|i| load(values, i) as u32 as i32));
+                buffers
+                    .integers
+                    .extend(range.map(|i| load(values, i) as u32 as i32));
                 participant.set_integer(&buffers.refs, &buffers.integers)
             }
             _ => {
@@ -309,7 +324,9 @@ fn answer(
         }
         Op::SetReal => {
             buffers.reals.clear();
-            buffers.reals.extend((0..count).map(|i| f64::from_bits(load(i))));
+            buffers
+                .reals
+                .extend((0..count).map(|i| f64::from_bits(load(i))));
             participant.set_real(refs, &buffers.reals)
         }
         Op::GetReal => {
@@ -321,14 +338,19 @@ fn answer(
         }
         Op::SetInteger => {
             buffers.integers.clear();
-            buffers.integers.extend((0..count).map(|i| load(i) as u32 as i32));
+            buffers
+                .integers
+                .extend((0..count).map(|i| load(i) as u32 as i32));
             participant.set_integer(refs, &buffers.integers)
         }
         Op::GetInteger => {
             buffers.integers.clear();
             buffers.integers.resize(count, 0);
             let r = participant.get_integer(refs, &mut buffers.integers);
-            store(values, buffers.integers.iter().map(|v| u64::from(*v as u32)));
+            store(
+                values,
+                buffers.integers.iter().map(|v| u64::from(*v as u32)),
+            );
             r
         }
         Op::SetBoolean => {
@@ -376,10 +398,12 @@ fn answer(
         }
         Op::Terminate => participant.terminate(),
         Op::SaveState => participant.save_state().and_then(|snapshot| {
-            channel.write_bytes(&snapshot.0).map_err(|room| ParticipantError::Other {
-                participant: participant.name().to_owned(),
-                message: format!("the saved state exceeds the {room} bytes of shared memory"),
-            })
+            channel
+                .write_bytes(&snapshot.0)
+                .map_err(|room| ParticipantError::Other {
+                    participant: participant.name().to_owned(),
+                    message: format!("the saved state exceeds the {room} bytes of shared memory"),
+                })
         }),
         Op::RestoreState => participant.restore_state(&Snapshot(channel.read_bytes())),
         Op::CommunicationPoint => Ok(()),

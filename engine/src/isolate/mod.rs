@@ -64,7 +64,8 @@ impl Isolation {
 
 /// The program that hosts isolated participants: this one.
 pub fn host_program() -> Result<std::path::PathBuf, String> {
-    std::env::current_exe().map_err(|e| format!("cannot find the qcar program to host the FMU: {e}"))
+    std::env::current_exe()
+        .map_err(|e| format!("cannot find the qcar program to host the FMU: {e}"))
 }
 
 /// Reads a `call_timeout` in s (positive and finite).
@@ -72,6 +73,8 @@ pub fn timeout_from_seconds(seconds: f64) -> Result<Duration, String> {
     if seconds.is_finite() && seconds > 0.0 {
         Duration::try_from_secs_f64(seconds).map_err(|e| e.to_string())
     } else {
-        Err(format!("the call timeout {seconds} s must be positive and finite"))
+        Err(format!(
+            "the call timeout {seconds} s must be positive and finite"
+        ))
     }
 }

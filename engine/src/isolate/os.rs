@@ -169,8 +169,8 @@ pub fn signal_name(number: i32) -> String {
         (libc::SIGXFSZ, "SIGXFSZ"),
         (libc::SIGQUIT, "SIGQUIT"),
     ];
-    known
-        .iter()
-        .find(|(n, _)| *n == number)
-        .map_or_else(|| format!("signal {number}"), |(_, name)| (*name).to_owned())
+    known.iter().find(|(n, _)| *n == number).map_or_else(
+        || format!("signal {number}"),
+        |(_, name)| (*name).to_owned(),
+    )
 }

@@ -145,14 +145,16 @@ impl Isolated {
         let deadline = self.call_timeout.map(|t| Instant::now() + t);
         let child = &mut self.child;
         let mut exited = None;
-        let answered = self.channel.receive(deadline, SLICE, || match child.try_wait() {
-            Ok(None) => true,
-            Ok(Some(status)) => {
-                exited = Some(status);
-                false
-            }
-            Err(_) => false,
-        });
+        let answered = self
+            .channel
+            .receive(deadline, SLICE, || match child.try_wait() {
+                Ok(None) => true,
+                Ok(Some(status)) => {
+                    exited = Some(status);
+                    false
+                }
+                Err(_) => false,
+            });
         if answered {
             return self.status();
         }
@@ -388,8 +390,10 @@ impl Participant for Isolated {
         stop_time: Option<f64>,
     ) -> Result<(), ParticipantError> {
         self.time = start_time;
-        self.channel.set_time(start_time, stop_time.unwrap_or(f64::NAN));
-        self.channel.set(Field::Count, u32::from(stop_time.is_some()));
+        self.channel
+            .set_time(start_time, stop_time.unwrap_or(f64::NAN));
+        self.channel
+            .set(Field::Count, u32::from(stop_time.is_some()));
         self.call(Op::Initialize)
     }
 
@@ -540,7 +544,11 @@ impl Pending {
     /// Writes the sets into the request's carried-sets area and forgets them. The order within
     /// a type is kept; across types it does not matter (FMI sets of different types commute).
     fn hand_over(&mut self, channel: &Channel) {
-        let all = self.reals.iter().chain(&self.integers).chain(&self.booleans);
+        let all = self
+            .reals
+            .iter()
+            .chain(&self.integers)
+            .chain(&self.booleans);
         let slots = channel.preset_refs().iter().zip(channel.preset_values());
         for ((r, v), (reference, bits)) in slots.zip(all) {
             r.store(u64::from(*reference), Ordering::Relaxed);

@@ -8,7 +8,8 @@
  * warning step is still taken).
  * Strict as the standard is: setting the inputs u or n before initialization mode is an error.
  * Compile-time switches: -DOMIT_CANCEL_STEP leaves out a required function, -DOMIT_GET_FMU_STATE
- * an optional one.
+ * an optional one. The faults an isolated FMU must survive, in steps starting at t >= 0.5 s:
+ * -DCRASH_NULL dereferences NULL, -DCRASH_ABORT calls abort(), -DCRASH_HANG loops forever.
  */
 #include <math.h>
 #include <stdio.h>
@@ -289,6 +290,19 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     (void)no_prior;
     Model *m = c;
     State *s = &m->s;
+#if defined(CRASH_NULL)
+    if (t >= 0.5) {
+        volatile double *nowhere = NULL;
+        s->x = *nowhere;
+    }
+#elif defined(CRASH_ABORT)
+    if (t >= 0.5) abort();
+#elif defined(CRASH_HANG)
+    if (t >= 0.5) {
+        volatile int forever = 1;
+        while (forever) {}
+    }
+#endif
     if (s->fail_mode != 0 && t >= s->fail_time) {
         static const fmi2Status statuses[] = {fmi2OK, fmi2Error, fmi2Discard, fmi2Fatal, fmi2Warning};
         fmi2Status status = statuses[s->fail_mode % 5];

@@ -41,7 +41,10 @@ impl ParticipantSpec for FmuSpec {
     fn build(&self, name: &str, env: &Environment) -> Result<Box<dyn Participant>, String> {
         let loaded = match self.isolate || env.isolation.all {
             true => {
-                let own = self.call_timeout.map(isolate::timeout_from_seconds).transpose();
+                let own = self
+                    .call_timeout
+                    .map(isolate::timeout_from_seconds)
+                    .transpose();
                 let own = own.map_err(|e| format!("`{name}`: call_timeout: {e}"))?;
                 let timeout = env.isolation.timeout_for(own);
                 env.fmus.load_isolated(name, &self.path, timeout)

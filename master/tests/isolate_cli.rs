@@ -1,0 +1,306 @@
+//! Isolation (issue 20): an FMU run with `--isolate` that dereferences NULL, calls abort() or
+//! loops forever in fmi2DoStep from t = 0.5 s ends the run with exit code 3 and a report naming
+//! the FMU, the call, the time and the signal; the CSV holds every row up to the last completed
+//! step, equal to the bytes of a well-behaved build of the same model; no child process is left
+//! behind, also when qcar is killed or interrupted; and an isolated well-behaved FMU writes the
+//! bytes the in-process one does (the decay model, and the quarter car with its controller).
+
+// Helpers of a test file fail loudly, like the tests themselves.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+#[path = "cli_support/mod.rs"]
+mod cli_support;
+#[path = "../../engine/tests/importer_support/mod.rs"]
+mod importer_support;
+
+use std::fs;
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use cli_support::{qcar, text};
+use importer_support::{FmuFiles, library, scratch};
+
+/// The crash exit code, as the README lists it.
+const CRASHED: i32 = 3;
+
+/// The decay model built with `defines`, unpacked into `dir/name` (an unpacked folder, so the
+/// child's command line names a path of this test, by which a left-behind child is found).
+fn decay_folder(dir: &Path, name: &str, defines: &[&str]) -> PathBuf {
+    let folder = dir.join(name);
+    let files = FmuFiles {
+        library: Some(library(defines)),
+        ..FmuFiles::decay()
+    };
+    files.unpack_into(&folder);
+    folder
+}
+
+/// `qcar simulate` of the decay FMU at `fmu` from 0 to 1 s in steps of 0.01 s into `csv`.
+fn simulate(fmu: &Path, csv: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "simulate",
+        fmu.to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--step-size",
+        "0.01",
+        "--output-interval",
+        "0.01",
+        "--output-file",
+        csv.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    qcar(&args)
+}
+
+/// Processes whose command line mentions `needle` (our children name their FMU folder).
+fn processes_naming(needle: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for entry in fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(cmdline) = fs::read(entry.path().join("cmdline")) else {
+            continue;
+        };
+        let line = String::from_utf8_lossy(&cmdline).replace('\0', " ");
+        if line.contains("__fmu-host") && line.contains(needle) {
+            found.push(format!("{}: {line}", entry.file_name().to_string_lossy()));
+        }
+    }
+    found
+}
+
+/// Waits (bounded) until no process names `needle`; the kernel may take a moment to reap.
+fn assert_no_child(needle: &str) {
+    let deadline = Instant::now() + Duration::from_secs(5);
+    loop {
+        let left = processes_naming(needle);
+        if left.is_empty() {
+            return;
+        }
+        assert!(Instant::now() < deadline, "children left behind: {left:?}");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The rows of the reference run (a build without the fault, in process) up to t = 0.5 s.
+fn reference_rows(dir: &Path) -> String {
+    let good = decay_folder(dir, "good", &[]);
+    let csv = dir.join("good.csv");
+    let out = simulate(&good, &csv, &[]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let all = fs::read_to_string(&csv).unwrap();
+    // Header and the rows t = 0, 0.01, ..., 0.5: the last completed step ends at 0.5 s.
+    let lines: Vec<&str> = all.lines().collect();
+    assert_eq!(lines.len(), 1 + 101, "the reference run has its 101 rows");
+    lines[..1 + 51].join("\n") + "\n"
+}
+
+/// One faulty build, isolated: exit code 3, the report, the rows before the fault, no child.
+fn crashes(define: &str, extra: &[&str], cause: &str) {
+    let dir = scratch(&format!("isolate-{}", define.trim_start_matches("-D")));
+    let expected = reference_rows(&dir);
+    let fmu = decay_folder(&dir, "faulty", &[define]);
+    let csv = dir.join("faulty.csv");
+    let mut args = vec!["--isolate"];
+    args.extend_from_slice(extra);
+    let out = simulate(&fmu, &csv, &args);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(CRASHED), "{stderr}");
+    let report = format!("Crash: fmi2DoStep at t = 0.5 s: {cause}");
+    assert!(stderr.contains(&report), "{report:?} not in {stderr}");
+    assert!(stderr.contains("decay"), "the FMU is named: {stderr}");
+    assert!(
+        stderr.contains(fmu.to_str().unwrap()),
+        "the FMU's path: {stderr}"
+    );
+    let written = fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        written, expected,
+        "every row up to t = 0.5 s, as the good build"
+    );
+    assert_no_child(dir.to_str().unwrap());
+}
+
+#[test]
+fn null_dereference_is_a_crash_report_with_sigsegv() {
+    crashes("-DCRASH_NULL", &[], "killed by SIGSEGV");
+}
+
+#[test]
+fn abort_is_a_crash_report_with_sigabrt() {
+    crashes("-DCRASH_ABORT", &[], "killed by SIGABRT");
+}
+
+#[test]
+fn an_endless_loop_is_killed_after_the_call_timeout() {
+    let started = Instant::now();
+    crashes(
+        "-DCRASH_HANG",
+        &["--call-timeout", "1"],
+        "no answer within 1 s (call_timeout): killed",
+    );
+    // Bounded: the timeout, not the test harness, ended it.
+    assert!(started.elapsed() < Duration::from_secs(60));
+}
+
+#[test]
+fn an_isolated_well_behaved_fmu_writes_the_same_bytes() {
+    let dir = scratch("isolate-same");
+    let fmu = decay_folder(&dir, "good", &[]);
+    let (inside, isolated) = (dir.join("in.csv"), dir.join("isolated.csv"));
+    let start = ["--start-values", "k", "2.5", "u", "0.75"];
+    let a = simulate(&fmu, &inside, &start);
+    let mut args = vec!["--isolate"];
+    args.extend_from_slice(&start);
+    let b = simulate(&fmu, &isolated, &args);
+    assert!(
+        a.status.success() && b.status.success(),
+        "{}",
+        text(&b.stderr)
+    );
+    let (a, b) = (fs::read(&inside).unwrap(), fs::read(&isolated).unwrap());
+    assert_eq!(text(&a).lines().count(), 102);
+    assert_eq!(a, b);
+    assert_no_child(dir.to_str().unwrap());
+}
+
+#[test]
+fn a_killed_qcar_leaves_no_child_behind() {
+    let dir = scratch("isolate-killed");
+    let fmu = decay_folder(&dir, "hang", &["-DCRASH_HANG"]);
+    let csv = dir.join("hang.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_qcar"))
+        .args(["simulate", fmu.to_str().unwrap(), "--isolate"])
+        .args([
+            "--call-timeout",
+            "100",
+            "--stop-time",
+            "1",
+            "--step-size",
+            "0.01",
+        ])
+        .arg("--output-file")
+        .arg(&csv)
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait (bounded) until the child hosts the FMU, then kill qcar the hard way.
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while processes_naming(dir.to_str().unwrap()).is_empty() {
+        assert!(Instant::now() < deadline, "the FMU's process never started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_no_child(dir.to_str().unwrap());
+}
+
+#[test]
+fn ctrl_c_ends_an_isolated_run_cleanly_and_its_children() {
+    let dir = scratch("isolate-ctrl-c");
+    let fmu = decay_folder(&dir, "good", &[]);
+    let csv = dir.join("long.csv");
+    // A run of a million steps, in its own process group, as a terminal's foreground job.
+    let child = Command::new(env!("CARGO_BIN_EXE_qcar"))
+        .args(["simulate", fmu.to_str().unwrap(), "--isolate"])
+        .args(["--stop-time", "10000", "--step-size", "0.01"])
+        .arg("--output-file")
+        .arg(&csv)
+        .stderr(Stdio::piped())
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while fs::metadata(&csv).map_or(0, |m| m.len()) < 10_000 {
+        assert!(Instant::now() < deadline, "the run never wrote rows");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // Ctrl-C reaches the whole group: qcar and the FMU's process.
+    let group = format!("-{}", child.id());
+    let status = Command::new("kill")
+        .args(["-INT", "--", &group])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    let written = fs::read_to_string(&csv).unwrap();
+    assert!(
+        written.ends_with('\n'),
+        "the last row is complete after Ctrl-C"
+    );
+    assert_no_child(dir.to_str().unwrap());
+}
+
+/// QuarterCar.fmu and SuspensionController.fmu, packaged (debug builds) once per process.
+fn fmus() -> &'static (PathBuf, PathBuf) {
+    static FMUS: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
+    FMUS.get_or_init(|| {
+        let out_dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("isolate-fmus-{}", std::process::id()));
+        let options = xtask::Options {
+            release: false,
+            out_dir: Some(out_dir),
+            ..xtask::Options::default()
+        };
+        let paths = xtask::build_fmus(&options).expect("packaging the FMUs");
+        let find = |stem: &str| {
+            paths
+                .iter()
+                .find(|p| p.file_stem().is_some_and(|s| s == stem))
+                .cloned()
+                .unwrap()
+        };
+        (find("QuarterCar"), find("SuspensionController"))
+    })
+}
+
+#[test]
+fn the_quarter_car_with_its_controller_isolated_writes_the_same_bytes() {
+    let dir = scratch("isolate-skyhook");
+    let (plant, controller) = fmus();
+    let template = fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../experiments/skyhook_step.toml"
+    ))
+    .unwrap();
+    let text_of = |isolate: bool| {
+        let paths = template
+            .replace("../target/fmu/QuarterCar.fmu", plant.to_str().unwrap())
+            .replace(
+                "../target/fmu/SuspensionController.fmu",
+                controller.to_str().unwrap(),
+            );
+        // The participant's own key, as a user writes it (not --isolate).
+        match isolate {
+            true => paths
+                .replace(
+                    "[fmus.plant]\n",
+                    "[fmus.plant]\nisolate = true\ncall_timeout = 30\n",
+                )
+                .replace("[fmus.controller]\n", "[fmus.controller]\nisolate = true\n"),
+            false => paths,
+        }
+    };
+    let mut outputs = Vec::new();
+    for isolate in [false, true] {
+        let experiment = dir.join(format!("skyhook-{isolate}.toml"));
+        fs::write(&experiment, text_of(isolate)).unwrap();
+        let csv = dir.join(format!("skyhook-{isolate}.csv"));
+        let out = qcar(&[
+            "run",
+            experiment.to_str().unwrap(),
+            "--stop-time",
+            "3",
+            "--output-file",
+            csv.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        outputs.push(fs::read(&csv).unwrap());
+    }
+    assert!(text(&outputs[0]).lines().count() > 1000);
+    assert_eq!(outputs[0], outputs[1]);
+}
