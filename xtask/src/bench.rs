@@ -46,7 +46,9 @@ pub struct BenchOptions {
 }
 
 /// The parts of a bench run, in order, as `--only` names them.
-pub const PARTS: [&str; 6] = ["coupled", "alone", "sweeps", "memory", "plant", "dcp"];
+pub const PARTS: [&str; 7] = [
+    "coupled", "alone", "sweeps", "memory", "plant", "dcp", "isolate",
+];
 
 impl Default for BenchOptions {
     fn default() -> Self {
@@ -73,6 +75,8 @@ struct Sizes {
     /// The DCP sessions: SRT and NRT.
     dcp_srt: f64,
     dcp_nrt: f64,
+    /// The isolated run against the in-process one.
+    isolate: f64,
 }
 
 impl Sizes {
@@ -88,6 +92,7 @@ impl Sizes {
                 python: 0.2,
                 dcp_srt: 2.0,
                 dcp_nrt: 1.0,
+                isolate: 0.5,
             }
         } else {
             Sizes {
@@ -100,6 +105,7 @@ impl Sizes {
                 python: 50.0,
                 dcp_srt: 60.0,
                 dcp_nrt: 10.0,
+                isolate: 10.0,
             }
         }
     }
@@ -164,6 +170,13 @@ pub fn run(options: &BenchOptions) -> Result<Table> {
             bench.sizes.dcp_nrt,
         )?);
     }
+    if wanted("isolate") {
+        eprintln!(
+            "bench: issue 20 isolated FMUs ({} s skyhook) ...",
+            bench.sizes.isolate
+        );
+        rows.extend(bench.isolate()?);
+    }
     let table = Table {
         machine,
         repeats,
@@ -218,6 +231,57 @@ impl Bench {
         job.args.push(path(&scenarios::fmpy_script()));
         job.args.extend(args.iter().cloned());
         Some(job)
+    }
+
+    /// Issue 20: skyhook_step with both FMUs isolated (`qcar run --isolate`) against the same
+    /// run in process, interleaved. The rate is steps per CPU second of the whole process tree
+    /// (the FMUs' child processes are waited for by qcar, so their CPU time is in it), minus a
+    /// one-step run of the same command (unpacking, loading, starting the children); wall time
+    /// beside it, since isolation spends it in hand-overs between processes.
+    fn isolate(&self) -> Result<Vec<Row>> {
+        let span = self.sizes.isolate;
+        let quiet = scenarios::experiment(&self.scratch, &self.binaries, span, false)?;
+        let isolated = |stop: f64| {
+            let mut job = self.qcar_run(&quiet, stop);
+            job.args.push("--isolate".to_owned());
+            job
+        };
+        let jobs = [
+            self.qcar_run(&quiet, STEP),
+            self.qcar_run(&quiet, span),
+            isolated(STEP),
+            isolated(span),
+        ];
+        let samples = interleaved(&jobs, self.repeats, &self.scratch)?;
+        let rate = |base: usize, run: usize, f: fn(&Sample) -> f64| -> Result<f64> {
+            let (b, r) = (median(&samples[base], |s| Ok(f(s)))?, median(&samples[run], |s| Ok(f(s)))?);
+            Ok(steps(span) / (r - b).max(1e-9))
+        };
+        let (inside, outside) = (rate(0, 1, |s| s.cpu)?, rate(2, 3, |s| s.cpu)?);
+        let (inside_wall, outside_wall) = (rate(0, 1, |s| s.wall)?, rate(2, 3, |s| s.wall)?);
+        let thousands = |r: f64| format!("{:.1} k steps/s", r / 1e3);
+        Ok(vec![
+            Row {
+                item: "20",
+                figure: format!(
+                    "`qcar run --isolate` skyhook, {span} s, both FMUs in child processes (CPU time of qcar and its children)"
+                ),
+                measured: thousands(outside),
+                comparison: format!("in process: {}", thousands(inside)),
+                ratio: format!("{:.1}x the time per step", inside / outside),
+                target: "<= 3x".into(),
+                verdict: Verdict::of(inside / outside <= 3.0),
+            },
+            Row {
+                item: "20",
+                figure: format!("`qcar run --isolate` skyhook, {span} s, by wall time"),
+                measured: thousands(outside_wall),
+                comparison: format!("in process: {}", thousands(inside_wall)),
+                ratio: format!("{:.1}x the time per step", inside_wall / outside_wall),
+                target: String::new(),
+                verdict: Verdict::Info,
+            },
+        ])
     }
 
     /// Items 1 and 2: the coupled system through qcar, the plain Rust loop, fmpy.
@@ -583,7 +647,8 @@ interleaved repetitions and prints each against its comparison.
   --no-python      leave out fmpy and fmucontainer
   --markdown FILE  also write the table as Markdown
   --only PART,...  only these parts: coupled (items 1-2), alone (3), sweeps (4), memory (5),
-                   plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated)";
+                   plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated),
+                   isolate (issue 20: both FMUs in child processes against in-process)";
 
 /// `cargo xtask bench ARGS`: parses the arguments, runs, prints; fails if a target is missed
 /// only in the sense of saying so (the exit status stays 0: a missed target is a finding).
