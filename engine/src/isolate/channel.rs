@@ -39,7 +39,6 @@ const PRESET_REALS: usize = 8;
 const PRESET_INTEGERS: usize = 9;
 const PRESET_BOOLEANS: usize = 10;
 const CURRENT: usize = 11;
-const PREFETCHED: usize = 12;
 
 const TIME: usize = 0;
 const STEP: usize = 1;
@@ -296,9 +295,6 @@ pub enum Field {
     /// The operation the child is in (a carried set, or the request's own), written by the
     /// child before each call of its participant, so a crash report names the right call.
     Current,
-    /// In the answer to a step: 1 if the values of the references sent with it were read after
-    /// the step (the reads the parent made after the previous step, read ahead).
-    Prefetched,
 }
 
 impl Field {
@@ -312,7 +308,6 @@ impl Field {
             Field::PresetIntegers => PRESET_INTEGERS,
             Field::PresetBooleans => PRESET_BOOLEANS,
             Field::Current => CURRENT,
-            Field::Prefetched => PREFETCHED,
         }
     }
 }

@@ -166,8 +166,6 @@ fn hello(channel: &Channel, participant: &dyn Participant) {
         ports,
         enumerations,
         can_save_state: participant.can_save_state(),
-        // What `build` makes is an FMI instance, whose communication_point does nothing.
-        points_matter: false,
     };
     match postcard::to_allocvec(&hello) {
         Ok(bytes) if channel.write_bytes(&bytes).is_ok() => {
@@ -386,8 +384,7 @@ fn answer(
         }
         Op::DoStep => {
             let (time, step) = channel.time();
-            channel.set(Field::Prefetched, 0);
-            let stepped = participant.do_step(time, step).map(|outcome| {
+            participant.do_step(time, step).map(|outcome| {
                 let code = match outcome {
                     StepOutcome::Completed => COMPLETED,
                     StepOutcome::Discarded => DISCARDED,
@@ -397,12 +394,7 @@ fn answer(
                     }
                 };
                 channel.set(Field::Count, code);
-                code
-            });
-            if matches!(stepped, Ok(COMPLETED)) && count > 0 {
-                read_ahead(channel, participant, refs, &mut buffers.reals, values);
-            }
-            stepped.map(|_| ())
+            })
         }
         Op::Terminate => participant.terminate(),
         Op::SaveState => participant.save_state().and_then(|snapshot| {
@@ -420,24 +412,6 @@ fn answer(
     match result {
         Ok(()) => Ok(Status::Ok),
         Err(error) => failed(channel, &error),
-    }
-}
-
-/// Reads the Real outputs the parent read after the previous step, right after this one, so its
-/// reads cost no exchange. A failure is not an answer: the parent then asks again and gets it.
-fn read_ahead(
-    channel: &Channel,
-    participant: &mut dyn Participant,
-    refs: &[u32],
-    reals: &mut Vec<f64>,
-    values: &[std::sync::atomic::AtomicU64],
-) {
-    channel.set(Field::Current, Op::GetReal as u32);
-    reals.clear();
-    reals.resize(refs.len(), 0.0);
-    if participant.get_real(refs, reals).is_ok() {
-        store(values, reals.iter().map(|v| v.to_bits()));
-        channel.set(Field::Prefetched, 1);
     }
 }
 

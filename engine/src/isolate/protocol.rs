@@ -105,9 +105,6 @@ pub struct Hello {
     /// (port index, its enumeration's items), for the ports that have one.
     pub enumerations: Vec<(usize, Vec<EnumerationItem>)>,
     pub can_save_state: bool,
-    /// Whether `communication_point` may change the outputs (a source sampled in time); an FMU
-    /// keeps its own clock, so its outputs after a step may be read ahead of the point.
-    pub points_matter: bool,
 }
 
 /// A [`ParticipantError`] on the wire: the same variants, the call name as text.

@@ -55,11 +55,6 @@ pub struct Isolated {
     point: Option<f64>,
     /// Sets made since the last request, handed on with the next one.
     pending: Pending,
-    /// The Real reads after a step, read ahead by the child with the next step.
-    ahead: ReadAhead,
-    points_matter: bool,
-    /// The end of the step being made, for a crash while reading ahead.
-    step_end: f64,
     call_timeout: Option<Duration>,
     call_prefix: &'static str,
     /// Whatever must outlive the child (the parent's unpacked FMU folder).
@@ -103,9 +98,6 @@ impl Isolated {
             time: 0.0,
             point: None,
             pending: Pending::default(),
-            ahead: ReadAhead::default(),
-            points_matter: true,
-            step_end: 0.0,
             call_timeout: host.call_timeout,
             call_prefix: host.call_prefix,
             _keep: keep,
@@ -120,7 +112,6 @@ impl Isolated {
         isolated.ports = hello.ports;
         isolated.enumerations = hello.enumerations;
         isolated.can_save_state = hello.can_save_state;
-        isolated.points_matter = hello.points_matter;
         Ok(isolated)
     }
 
@@ -174,9 +165,6 @@ impl Isolated {
         self.gone = Some(cause.clone());
         // The child says which call it was in (a carried set, or the request's own).
         let current = Op::from_code(self.channel.get(Field::Current)).unwrap_or(op);
-        if op == Op::DoStep && current == Op::GetReal {
-            self.time = self.step_end;
-        }
         Err(self.crashed(current, cause))
     }
 
@@ -230,7 +218,10 @@ impl Isolated {
 
     /// Writes `refs` into the reference slots.
     fn put_refs(&self, refs: &[u32]) {
-        put_refs(&self.channel, refs);
+        for (slot, r) in self.channel.refs().iter().zip(refs) {
+            slot.store(u64::from(*r), Ordering::Relaxed);
+        }
+        self.channel.set(Field::Count, refs.len() as u32);
     }
 
     /// Sets values of one type, in batches of [`CAPACITY`], each value as 64 bits.
@@ -250,7 +241,6 @@ impl Isolated {
                 values.len()
             )));
         }
-        self.ahead.interrupt();
         for (r, v) in refs.iter().zip(values) {
             if self.pending.len() == CAPACITY {
                 self.flush()?;
@@ -318,14 +308,6 @@ impl Drop for Isolated {
     fn drop(&mut self) {
         self.end_child();
     }
-}
-
-/// Writes `refs` into the reference slots of `channel`.
-fn put_refs(channel: &Channel, refs: &[u32]) {
-    for (slot, r) in channel.refs().iter().zip(refs) {
-        slot.store(u64::from(*r), Ordering::Relaxed);
-    }
-    channel.set(Field::Count, refs.len() as u32);
 }
 
 /// How a child's end reads in a crash report: `killed by SIGSEGV`, `exited with status 3`.
@@ -420,10 +402,6 @@ impl Participant for Isolated {
     }
 
     fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Result<(), ParticipantError> {
-        if self.pending.is_empty() && self.ahead.serve(refs, values) {
-            return Ok(());
-        }
-        self.ahead.missed(refs);
         self.get_values(Op::GetReal, refs, values, f64::from_bits)
     }
 
@@ -447,7 +425,6 @@ impl Participant for Isolated {
         if refs.is_empty() {
             return Ok(());
         }
-        self.ahead.interrupt();
         self.flush()?;
         let bytes = postcard::to_allocvec(values).map_err(|e| self.other(e.to_string()))?;
         self.put_bytes(&bytes)?;
@@ -492,23 +469,14 @@ impl Participant for Isolated {
         if !self.pending.is_empty() && self.flush().is_err() {
             // The error comes back with the next call, which finds the child gone or answers.
         }
-        if self.points_matter {
-            self.ahead.interrupt();
-        }
         self.time = time;
         self.point = Some(time);
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError> {
         self.time = time;
-        self.step_end = time + step;
         self.channel.set_time(time, step);
-        put_refs(&self.channel, self.ahead.next_step());
         self.call(Op::DoStep)?;
-        if self.channel.get(Field::Prefetched) == 1 {
-            let slots = &self.channel.values()[..self.ahead.wanted.len()];
-            self.ahead.fill(slots.iter().map(|s| f64::from_bits(s.load(Ordering::Relaxed))));
-        }
         let outcome = match self.channel.get(Field::Count) {
             COMPLETED => StepOutcome::Completed,
             DISCARDED => StepOutcome::Discarded,
@@ -541,7 +509,6 @@ impl Participant for Isolated {
     }
 
     fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ParticipantError> {
-        self.ahead.interrupt();
         self.flush()?;
         self.put_bytes(&snapshot.0)?;
         self.call(Op::RestoreState)
@@ -593,75 +560,5 @@ impl Pending {
         self.reals.clear();
         self.integers.clear();
         self.booleans.clear();
-    }
-}
-
-/// Reading ahead: the Real reads made after a step, before any set, are the same at every step
-/// of a coupled run (the outputs the connections and the recorder take). The child reads them
-/// with the next step, in one fmi2GetReal right after fmi2DoStep, and the reads are served here
-/// while they come in the same order with the same references and nothing else happened. FMI
-/// getters do not change the FMU, so the values are the ones the reads would have returned.
-#[derive(Debug, Default)]
-struct ReadAhead {
-    /// The references to read after the coming step (learnt from the last interval).
-    wanted: Vec<u32>,
-    /// The reads seen since the last step, while no set interrupted them.
-    seen: Vec<u32>,
-    learning: bool,
-    /// The values read ahead for `wanted`, and how many were served.
-    values: Vec<f64>,
-    served: usize,
-    valid: bool,
-}
-
-impl ReadAhead {
-    /// Before a step: what to read after it (what was read after the previous one).
-    fn next_step(&mut self) -> &[u32] {
-        std::mem::swap(&mut self.wanted, &mut self.seen);
-        self.seen.clear();
-        self.learning = true;
-        self.valid = false;
-        if self.wanted.len() > CAPACITY {
-            self.wanted.clear();
-        }
-        &self.wanted
-    }
-
-    /// After the step: the child read the wanted references ahead.
-    fn fill(&mut self, values: impl Iterator<Item = f64>) {
-        self.values.clear();
-        self.values.extend(values);
-        self.served = 0;
-        self.valid = self.values.len() == self.wanted.len();
-    }
-
-    /// Serves a read from the values read ahead, if it is the next one expected.
-    fn serve(&mut self, refs: &[u32], out: &mut [f64]) -> bool {
-        let end = self.served + refs.len();
-        let hit = self.valid
-            && refs.len() == out.len()
-            && end <= self.wanted.len()
-            && self.wanted[self.served..end] == *refs;
-        if hit {
-            out.copy_from_slice(&self.values[self.served..end]);
-            self.served = end;
-            self.seen.extend_from_slice(refs);
-        }
-        hit
-    }
-
-    /// A read that had to go to the child: the rest read ahead no longer counts.
-    fn missed(&mut self, refs: &[u32]) {
-        self.valid = false;
-        if self.learning {
-            self.seen.extend_from_slice(refs);
-        }
-    }
-
-    /// Something other than a read happened (a set): what was read ahead may be stale now, and
-    /// later reads are not part of the pattern.
-    fn interrupt(&mut self) {
-        self.valid = false;
-        self.learning = false;
     }
 }
