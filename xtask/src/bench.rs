@@ -254,7 +254,10 @@ impl Bench {
         ];
         let samples = interleaved(&jobs, self.repeats, &self.scratch)?;
         let rate = |base: usize, run: usize, f: fn(&Sample) -> f64| -> Result<f64> {
-            let (b, r) = (median(&samples[base], |s| Ok(f(s)))?, median(&samples[run], |s| Ok(f(s)))?);
+            let (b, r) = (
+                median(&samples[base], |s| Ok(f(s)))?,
+                median(&samples[run], |s| Ok(f(s)))?,
+            );
             Ok(steps(span) / (r - b).max(1e-9))
         };
         let (inside, outside) = (rate(0, 1, |s| s.cpu)?, rate(2, 3, |s| s.cpu)?);
