@@ -57,8 +57,9 @@ pub const SIZE: usize = HEADER_WORDS * 4 + WORDS * 8;
 const REQUEST: u32 = 1;
 const RESPONSE: u32 = 2;
 
-/// How long a side spins before it sleeps on the futex.
+/// The longest a side spins before it sleeps on the futex, and the shortest.
 const SPIN: Duration = Duration::from_micros(50);
+const SPIN_MIN: Duration = Duration::from_micros(1);
 
 /// Which end of the channel this process holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,6 +73,9 @@ pub enum Side {
 pub struct Channel {
     map: Mapping,
     side: Side,
+    /// How long to spin now: doubled when an answer came while spinning, halved when it did
+    /// not (on a busy machine the other side is rarely on a CPU, and a spin is burnt).
+    spin: std::cell::Cell<Duration>,
 }
 
 impl Channel {
@@ -89,6 +93,7 @@ impl Channel {
         Ok(Self {
             map: Mapping::new(file, SIZE)?,
             side,
+            spin: std::cell::Cell::new(SPIN),
         })
     }
 
@@ -225,14 +230,17 @@ impl Channel {
         let state = self.header(STATE);
         let arrived = || state.load(Ordering::Acquire) == awaited;
         let spin_start = Instant::now();
+        let budget = self.spin.get();
         let mut spins = 0u32;
         while !arrived() {
             std::hint::spin_loop();
             spins += 1;
-            if spins.is_multiple_of(128) && spin_start.elapsed() > SPIN {
+            if spins.is_multiple_of(64) && spin_start.elapsed() > budget {
+                self.spin.set((budget / 2).max(SPIN_MIN));
                 return self.sleep_until(awaited, mine, deadline, slice, &mut alive);
             }
         }
+        self.spin.set((budget * 2).min(SPIN));
         true
     }
 
