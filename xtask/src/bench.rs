@@ -279,8 +279,13 @@ impl Bench {
                 item: "20",
                 figure: format!("`qcar run --isolate` skyhook, {span} s, by wall time"),
                 measured: thousands(outside_wall),
-                comparison: format!("in process: {}", thousands(inside_wall)),
-                ratio: format!("{:.1}x the time per step", inside_wall / outside_wall),
+                // GNU time's wall clock has 10 ms steps: an in-process run shorter than a few
+                // of them has no wall rate worth printing.
+                comparison: match steps(span) / inside_wall > 0.05 {
+                    true => format!("in process: {}", thousands(inside_wall)),
+                    false => "in process: under GNU time's 0.01 s resolution".to_owned(),
+                },
+                ratio: String::new(),
                 target: String::new(),
                 verdict: Verdict::Info,
             },

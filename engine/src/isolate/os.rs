@@ -91,9 +91,7 @@ pub fn futex_wait(word: &AtomicU32, expected: u32, timeout: Option<Duration>) {
         tv_sec: t.as_secs().min(i64::MAX as u64) as libc::time_t,
         tv_nsec: libc::c_long::from(t.subsec_nanos() as i32),
     });
-    let spec_ptr = spec
-        .as_ref()
-        .map_or(std::ptr::null(), std::ptr::from_ref);
+    let spec_ptr = spec.as_ref().map_or(std::ptr::null(), std::ptr::from_ref);
     // SAFETY: FUTEX_WAIT (shared, not PRIVATE: the word lives in memory mapped by two processes)
     // reads the aligned 32-bit word at a valid address and sleeps; the timespec lives across the
     // call. The result (timeout, EAGAIN, EINTR) needs no handling: callers re-check the word.
