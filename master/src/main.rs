@@ -71,6 +71,14 @@ fn parse() -> Result<Cli, clap::Error> {
 }
 
 fn main() -> std::process::ExitCode {
+    // The hidden child of an isolated FMU (engine::isolate): not a command for people.
+    let mut raw = std::env::args_os().skip(1);
+    if raw
+        .next()
+        .is_some_and(|a| a == engine::isolate::host::SUBCOMMAND)
+    {
+        return engine::isolate::host::main(raw);
+    }
     let cli = match parse() {
         Ok(cli) => cli,
         Err(error) => return exit::usage(&error),
@@ -102,9 +110,29 @@ fn main() -> std::process::ExitCode {
         }
         Err(error) => {
             master::eprintln_or_drop!("error: {}", chain(&error));
-            std::process::ExitCode::from(exit::ERROR)
+            match crashed(&error) {
+                true => std::process::ExitCode::from(exit::CRASHED),
+                false => std::process::ExitCode::from(exit::ERROR),
+            }
         }
     }
+}
+
+/// Whether the run ended because an isolated FMU's process died or hung.
+fn crashed(error: &anyhow::Error) -> bool {
+    use engine::algorithm::RunError;
+    use engine::participant::ParticipantError;
+    let is_crash = |e: &ParticipantError| matches!(e, ParticipantError::Crashed { .. });
+    error.chain().any(|cause| {
+        // The run's error holds the participant's boxed, so look through it as well.
+        let run = match cause.downcast_ref::<RunError>() {
+            Some(RunError::Participant { source, .. }) => is_crash(source),
+            _ => false,
+        };
+        run || cause
+            .downcast_ref::<ParticipantError>()
+            .is_some_and(is_crash)
+    })
 }
 
 /// The error and its causes, each cause only once: many error types repeat their cause in their
