@@ -32,6 +32,7 @@ pub mod experiment;
 pub mod importer;
 pub mod input;
 pub mod loader;
+pub mod map;
 pub mod pacer;
 pub mod participant;
 pub mod pass;

@@ -25,6 +25,7 @@ impl Registry {
             .with("dcp", kinds::dcp::read)
             .with("sensors", kinds::sensors::read)
             .with("pass", kinds::pass::read)
+            .with("map", kinds::map::read)
     }
 
     /// Adds (or replaces) a kind, for applications with participants of their own.

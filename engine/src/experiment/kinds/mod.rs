@@ -4,6 +4,7 @@
 
 pub mod dcp;
 pub mod fmu;
+pub mod map;
 pub mod pass;
 pub mod road;
 pub mod sensors;

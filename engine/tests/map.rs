@@ -1,0 +1,219 @@
+//! The `map` participant without FMUs: a map file filled with a known profile (the engine's
+//! class C road, high-passed at 20 m as every uploaded pass is), read through the participant's
+//! calls. The heights ahead equal the profile at the vehicle's GNSS position plus j * speed *
+//! spacing; with no map the confidence is 0; aligned from the road it feels, the vehicle finds
+//! its GNSS error.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use engine::map::follow::FollowSpec;
+use engine::map::{MapReader, MapSpec};
+use engine::participant::Participant;
+use engine::pass::high_pass::high_pass;
+use engine::road::{RandomRoad, RandomRoadSpec, RoadClass};
+
+const SPEED: f64 = 20.0;
+const STEP: f64 = 1e-3;
+const CELL: f64 = 0.05;
+const AHEAD: usize = 50;
+const SPACING: f64 = 0.01;
+const SIGMA: f64 = 0.002;
+const LENGTH: f64 = 200.0;
+
+fn road() -> RandomRoad {
+    RandomRoad::new(RandomRoadSpec::class(RoadClass::C, SPEED, 2026)).unwrap()
+}
+
+/// The profile put into the map: one sample per cell centre, 0 .. 200 m.
+fn known_profile() -> Vec<f64> {
+    let road = road();
+    let raw: Vec<f64> = (0..=(LENGTH / CELL).round() as usize)
+        .map(|i| road.height_at(i as f64 * CELL))
+        .collect();
+    high_pass(&raw, CELL, 20.0)
+}
+
+fn filled_map() -> (tempfile::TempDir, String, Vec<f64>) {
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("map.sqlite").display().to_string();
+    let heights = known_profile();
+    let pass = roadmap::Pass {
+        vehicle_id: "survey".into(),
+        time: 1.0,
+        speed: SPEED,
+        positions: (0..heights.len()).map(|i| i as f64 * CELL).collect(),
+        sigmas: vec![SIGMA; heights.len()],
+        heights: heights.clone(),
+    };
+    let mut map = roadmap::connect(&path, &roadmap::store::Options::default()).unwrap();
+    map.upload("c", &pass).unwrap();
+    (folder, path, heights)
+}
+
+fn spec(map: &str, bias: f64, align: Option<FollowSpec>) -> MapSpec {
+    MapSpec {
+        map: map.to_owned(),
+        road_id: "c".into(),
+        speed: SPEED,
+        ahead: AHEAD,
+        spacing: SPACING,
+        prefix: "zr_ahead_".into(),
+        confidence: "preview_confidence".into(),
+        gnss_bias: bias,
+        gnss_walk: 0.0,
+        gnss_seed: 0,
+        align,
+    }
+}
+
+/// Every output (heights ahead, confidence, position, alignment offset and confidence).
+fn outputs(reader: &mut MapReader) -> Vec<f64> {
+    let refs: Vec<u32> = (0..AHEAD as u32 + 4).collect();
+    let mut values = vec![0.0; refs.len()];
+    reader.get_real(&refs, &mut values).unwrap();
+    values
+}
+
+/// The profile at x: linear between the cell centres (computed here from the samples).
+fn profile_at(heights: &[f64], x: f64) -> f64 {
+    let c = (x / CELL).floor() as usize;
+    let w = x / CELL - c as f64;
+    heights[c] + w * (heights[c + 1] - heights[c])
+}
+
+/// Steps the reader from 0 to `until` s, feeding it `height(true position)`, and calls `check`
+/// at every communication point.
+fn drive(
+    reader: &mut MapReader,
+    until: f64,
+    height: &dyn Fn(f64) -> f64,
+    check: &mut dyn FnMut(f64, &[f64]),
+) {
+    reader.initialize(0.0, Some(until)).unwrap();
+    let steps = (until / STEP).round() as u64;
+    for k in 0..=steps {
+        let t = k as f64 * STEP;
+        reader.communication_point(t);
+        reader
+            .set_real(&[AHEAD as u32 + 4], &[height(SPEED * t)])
+            .unwrap();
+        let values = outputs(reader);
+        check(t, &values);
+        if k < steps {
+            reader.do_step(t, STEP).unwrap();
+        }
+    }
+}
+
+#[test]
+fn the_heights_ahead_are_the_profile_at_the_shifted_positions() {
+    let (_folder, map, heights) = filled_map();
+    let mut reader = MapReader::new("map", spec(&map, 1.5, None));
+    let names: Vec<&str> = reader.ports().iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names[0], "zr_ahead_0");
+    assert_eq!(names[49], "zr_ahead_49");
+    assert_eq!(names[50], "preview_confidence");
+    let n = heights.len() as f64;
+    let mean = heights.iter().sum::<f64>() / n;
+    let relief = heights.iter().map(|h| (h - mean).powi(2)).sum::<f64>() / n;
+    let wiener = relief / (relief + SIGMA * SIGMA);
+    let mut checked = 0;
+    drive(&mut reader, 9.6, &|_| 0.0, &mut |t, values| {
+        let x = SPEED * t + 1.5;
+        if x + (AHEAD - 1) as f64 * SPEED * SPACING <= LENGTH {
+            for (j, &value) in values[..AHEAD].iter().enumerate() {
+                let xj = x + j as f64 * SPEED * SPACING;
+                let expected = profile_at(&heights, xj);
+                assert!(
+                    (value - expected).abs() < 1e-12,
+                    "t {t} s, j {j}: {value} m, expected {expected} m"
+                );
+            }
+            assert!(
+                (values[AHEAD] - wiener).abs() < 1e-12,
+                "confidence {}",
+                values[AHEAD]
+            );
+            assert!((values[AHEAD + 1] - x).abs() < 1e-9);
+            checked += 1;
+        } else {
+            assert_eq!(values[AHEAD], 0.0, "t {t} s: the horizon leaves the map");
+        }
+    });
+    assert!(checked > 9000, "{checked}");
+    // A check of the expectation itself: the 2 mm cells weigh about 0.8 against class C's
+    // high-passed relief (about 5 mm RMS).
+    assert!((0.7..0.95).contains(&wiener), "{wiener}");
+}
+
+#[test]
+fn no_map_gives_confidence_0() {
+    let folder = tempfile::tempdir().unwrap();
+    let empty = folder.path().join("empty.sqlite").display().to_string();
+    let mut reader = MapReader::new("map", spec(&empty, 0.0, None));
+    drive(&mut reader, 1.0, &|_| 0.0, &mut |_, values| {
+        assert_eq!(values[AHEAD], 0.0);
+        assert!(values[..AHEAD].iter().all(|&h| h == 0.0));
+    });
+    assert!(reader.view().is_none());
+    // A map with another road only.
+    let (_folder, map, _) = filled_map();
+    let mut other = spec(&map, 0.0, None);
+    other.road_id = "d".into();
+    let mut reader = MapReader::new("map", other);
+    drive(&mut reader, 0.5, &|_| 0.0, &mut |_, values| {
+        assert_eq!(values[AHEAD], 0.0)
+    });
+}
+
+#[test]
+fn aligned_from_the_road_it_feels_the_vehicle_finds_its_gnss_error() {
+    let (_folder, map, heights) = filled_map();
+    let follow = FollowSpec::default();
+    let mut reader = MapReader::new("map", spec(&map, 3.0, Some(follow)));
+    let road = road();
+    let mut first_fix = None;
+    let mut errors = Vec::new();
+    drive(
+        &mut reader,
+        9.0,
+        &|x| road.height_at(x),
+        &mut |t, values| {
+            let confidence = values[AHEAD];
+            if t < follow.length / SPEED {
+                assert_eq!(confidence, 0.0, "t {t} s: no alignment yet");
+                return;
+            }
+            if confidence > 0.0 {
+                first_fix.get_or_insert(t);
+                let offset = values[AHEAD + 2];
+                assert!(
+                    (offset + 3.0).abs() <= CELL,
+                    "t {t} s: offset {offset} m, true -3 m"
+                );
+                // Not 1: the 40 m stretch is high-passed on its own, the map over 200 m, and the
+                // filter's start and end transients differ (measured 0.946 at the first fix).
+                assert!(
+                    values[AHEAD + 3] > 0.9,
+                    "alignment confidence {}",
+                    values[AHEAD + 3]
+                );
+                for (j, &value) in values[..AHEAD].iter().enumerate() {
+                    let xj = SPEED * t + j as f64 * SPEED * SPACING;
+                    errors.push(value - profile_at(&heights, xj));
+                }
+            }
+        },
+    );
+    let first_fix = first_fix.expect("never aligned");
+    assert!(
+        first_fix <= follow.length / SPEED + 2.0 * follow.interval,
+        "{first_fix}"
+    );
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    let n = heights.len() as f64;
+    let relief = (heights.iter().map(|h| h * h).sum::<f64>() / n).sqrt();
+    assert!(
+        rms < 0.05 * relief,
+        "error {rms} m against a relief of {relief} m"
+    );
+}
