@@ -5,6 +5,7 @@
 pub use engine::{eprint_or_drop, eprintln_or_drop};
 
 pub mod cli;
+pub mod fleet;
 pub mod metrics;
 pub mod plot;
 pub mod report;

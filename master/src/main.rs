@@ -38,6 +38,8 @@ enum Command {
     DcpSlave(cli::dcp_slave::Args),
     /// The road map and the V2I service: import, export, show, serve, demo.
     Map(cli::map::Args),
+    /// The fleet study: K vehicles learn the road, previewing with the map of those before.
+    Fleet(cli::fleet::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -80,6 +82,7 @@ fn main() -> std::process::ExitCode {
         Command::ExportSsp(args) => cli::export_ssp::run(args),
         Command::DcpSlave(args) => cli::dcp_slave::run(args),
         Command::Map(args) => cli::map::run(args),
+        Command::Fleet(args) => cli::fleet::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),

@@ -5,6 +5,7 @@ pub mod dcp_slave;
 pub mod design;
 pub mod exit;
 pub mod export_ssp;
+pub mod fleet;
 pub mod info;
 pub mod interrupt;
 pub mod map;
