@@ -90,7 +90,13 @@ pub fn experiment_text(
         "controller.F -> plant.F".to_owned(),
     ];
     // The state the laws read (not zs_ddot: it depends on F at the same instant, a loop).
-    for signal in ["susp_deflection", "zs_dot", "tire_deflection", "zu_dot", "zs"] {
+    for signal in [
+        "susp_deflection",
+        "zs_dot",
+        "tire_deflection",
+        "zu_dot",
+        "zs",
+    ] {
         connections.push(format!("plant.{signal} -> controller.{signal}"));
     }
     let mut text = String::new();
@@ -132,7 +138,11 @@ pub fn experiment_text(
                 ]
                 .map(String::from),
             );
-            variables.extend(["map.alignment_offset", "map.alignment_confidence", "estimator.zr_hat"]);
+            variables.extend([
+                "map.alignment_offset",
+                "map.alignment_confidence",
+                "estimator.zr_hat",
+            ]);
         }
     }
     let _ = writeln!(text, "connections = [");
@@ -146,7 +156,11 @@ pub fn experiment_text(
         "[fmus.plant.start]\ntire_liftoff = true\nspring_lift = true\nms = {:?}\n",
         vehicle.ms
     );
-    let _ = writeln!(text, "[fmus.controller]\npath = {:?}", path(&spec.controller));
+    let _ = writeln!(
+        text,
+        "[fmus.controller]\npath = {:?}",
+        path(&spec.controller)
+    );
     let _ = writeln!(
         text,
         "[fmus.controller.start]\nlaw = {}\npreview_dt = {:?}\n",

@@ -70,7 +70,9 @@ pub fn comfort_handling(rows: &[Row], gnss_levels: &[f64]) -> Figure {
         points: curve("preview_map", true),
     });
     Figure {
-        title: Text::plain("Comfort against handling, each controller over the fleet's body masses"),
+        title: Text::plain(
+            "Comfort against handling, each controller over the fleet's body masses",
+        ),
         x_label: Text::plain("RMS dynamic tire load (N)"),
         panels: vec![Panel {
             y_label: Text::plain("Wk-weighted RMS body acceleration (m/s²)"),

@@ -161,7 +161,9 @@ impl Context_<'_> {
                 Ok(vec![self.run_one(v, *c, 0.0, map.as_ref())?])
             }
             Job::Chain(gnss) => {
-                let map = self.maps_dir.join(format!("learned_gnss{}m.sqlite", level(*gnss)));
+                let map = self
+                    .maps_dir
+                    .join(format!("learned_gnss{}m.sqlite", level(*gnss)));
                 vehicles
                     .iter()
                     .map(|v| {
@@ -194,21 +196,26 @@ impl Context_<'_> {
         let text = experiment_text(self.spec, v, c, map, &csv);
         std::fs::write(&file, &text).with_context(|| format!("cannot write {}", file.display()))?;
         let started = Instant::now();
-        let experiment = Experiment::parse(&text, &file).with_context(|| format!("{}", file.display()))?;
+        let experiment =
+            Experiment::parse(&text, &file).with_context(|| format!("{}", file.display()))?;
         crate::cli::thesis::run_experiment(&experiment, &self.loader, Some(&csv))
             .with_context(|| format!("run {}", file.display()))?;
         let figures = Figures::from_csv(&csv)?;
         let n = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        let confidence = figures
-            .mean_confidence
-            .map_or(String::new(), |m| format!(", mean preview confidence {m:.3}"));
+        let confidence = figures.mean_confidence.map_or(String::new(), |m| {
+            format!(", mean preview confidence {m:.3}")
+        });
         crate::eprintln_or_drop!(
             "[{n}/{}] vehicle {} ({:.1} kg) {}{}: Wk RMS {:.4} m/s^2, dynamic tire load {:.1} N RMS{} ({:.1} s wall, {:.0} s since the start)",
             self.total,
             v.number,
             v.ms,
             c.name(),
-            if c.learns() { format!(" at {gnss} m GNSS") } else { String::new() },
+            if c.learns() {
+                format!(" at {gnss} m GNSS")
+            } else {
+                String::new()
+            },
             figures.wk_rms,
             figures.rms_dynamic_tire_load,
             confidence,
@@ -228,16 +235,22 @@ impl Context_<'_> {
 
 /// A GNSS level in a file name: `3`, `0.5`.
 fn level(gnss: f64) -> String {
-    ryu::Buffer::new().format(gnss).trim_end_matches(".0").to_owned()
+    ryu::Buffer::new()
+        .format(gnss)
+        .trim_end_matches(".0")
+        .to_owned()
 }
 
 /// Removes the maps of an earlier study in the same folder (a learned map must start empty).
 fn clear_maps(maps: &Path) -> anyhow::Result<()> {
-    for entry in std::fs::read_dir(maps).with_context(|| format!("cannot read {}", maps.display()))? {
+    for entry in
+        std::fs::read_dir(maps).with_context(|| format!("cannot read {}", maps.display()))?
+    {
         let path = entry?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
         if name.contains(".sqlite") {
-            std::fs::remove_file(&path).with_context(|| format!("cannot remove {}", path.display()))?;
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove {}", path.display()))?;
         }
     }
     Ok(())
@@ -247,8 +260,12 @@ fn clear_maps(maps: &Path) -> anyhow::Result<()> {
 /// over the run and the horizon beyond, 1 um standard deviation (so the map reader's confidence
 /// in it is 1 to 1e-6), not high-passed.
 fn write_truth(spec: &FleetSpec, path: &Path) -> anyhow::Result<()> {
-    let road = RandomRoad::new(RandomRoadSpec::class(spec.class()?, spec.speed, spec.road_seed))
-        .map_err(|e| anyhow::anyhow!("the road: {e}"))?;
+    let road = RandomRoad::new(RandomRoadSpec::class(
+        spec.class()?,
+        spec.speed,
+        spec.road_seed,
+    ))
+    .map_err(|e| anyhow::anyhow!("the road: {e}"))?;
     let cell = roadmap::DEFAULT_CELL_SIZE;
     let cells = ((spec.length + 20.0) / cell).ceil() as usize;
     let positions: Vec<f64> = (0..=cells).map(|i| i as f64 * cell).collect();

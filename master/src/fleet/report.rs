@@ -18,7 +18,13 @@ pub fn late_vehicles(k: usize, passes: usize) -> Vec<usize> {
 }
 
 /// Mean over `vehicles` of `value(row)` for `controller` at `gnss`.
-fn mean(rows: &[Row], controller: &str, gnss: f64, vehicles: &[usize], value: fn(&Row) -> f64) -> f64 {
+fn mean(
+    rows: &[Row],
+    controller: &str,
+    gnss: f64,
+    vehicles: &[usize],
+    value: fn(&Row) -> f64,
+) -> f64 {
     let picked: Vec<f64> = select(rows, controller, gnss)
         .into_iter()
         .filter(|r| vehicles.contains(&r.vehicle))
@@ -42,8 +48,11 @@ pub struct Findings {
     /// 1 - Wk(preview_map)/Wk(lqr) over the late vehicles.
     pub vs_lqr: f64,
     pub vs_passive: f64,
-    /// The limit: preview with the true road against lqr.
+    /// The limit: preview with the true road against lqr, and against passive.
     pub true_vs_lqr: f64,
+    pub true_vs_passive: f64,
+    /// lqr against passive.
+    pub lqr_vs_passive: f64,
     /// N.
     pub tire_map: f64,
     pub tire_skyhook: f64,
@@ -58,7 +67,10 @@ pub fn findings(rows: &[Row], gnss: f64, late: &[usize]) -> Findings {
     let map = mean(rows, "preview_map", gnss, late, wk);
     let (mut worst_ratio, mut worst_vehicle) = (f64::NEG_INFINITY, 0);
     for r in select(rows, "preview_map", gnss) {
-        if let Some(l) = select(rows, "lqr", gnss).into_iter().find(|l| l.vehicle == r.vehicle) {
+        if let Some(l) = select(rows, "lqr", gnss)
+            .into_iter()
+            .find(|l| l.vehicle == r.vehicle)
+        {
             let ratio = wk(r) / wk(l);
             if ratio > worst_ratio {
                 (worst_ratio, worst_vehicle) = (ratio, r.vehicle);
@@ -70,6 +82,9 @@ pub fn findings(rows: &[Row], gnss: f64, late: &[usize]) -> Findings {
         vs_lqr: 1.0 - map / lqr,
         vs_passive: 1.0 - map / mean(rows, "passive", gnss, late, wk),
         true_vs_lqr: 1.0 - mean(rows, "preview_true", gnss, late, wk) / lqr,
+        true_vs_passive: 1.0
+            - mean(rows, "preview_true", gnss, late, wk) / mean(rows, "passive", gnss, late, wk),
+        lqr_vs_passive: 1.0 - lqr / mean(rows, "passive", gnss, late, wk),
         tire_map: mean(rows, "preview_map", gnss, late, tire),
         tire_skyhook: mean(rows, "skyhook", gnss, late, tire),
         worst_ratio,
@@ -91,7 +106,11 @@ fn verdict(ok: bool) -> &'static str {
 /// report.md.
 pub fn report(spec: &FleetSpec, rows: &[Row], wall: f64, runs: usize) -> String {
     let late = late_vehicles(spec.vehicles, 10);
-    let all: Vec<Findings> = spec.gnss_errors.iter().map(|&g| findings(rows, g, &late)).collect();
+    let all: Vec<Findings> = spec
+        .gnss_errors
+        .iter()
+        .map(|&g| findings(rows, g, &late))
+        .collect();
     let mut t = String::new();
     let _ = writeln!(t, "# Fleet study: learning the road\n");
     let _ = writeln!(
@@ -112,7 +131,10 @@ pub fn report(spec: &FleetSpec, rows: &[Row], wall: f64, runs: usize) -> String 
         spec.gnss_walk,
     );
     let which = if spec.vehicles > 10 {
-        format!("vehicles {}..{} (a map of at least 10 passes)", late[0], spec.vehicles)
+        format!(
+            "vehicles {}..{} (a map of at least 10 passes)",
+            late[0], spec.vehicles
+        )
     } else {
         format!(
             "vehicle {} only (the fleet is too small for a map of 10 passes: the targets are for 10)",
@@ -188,6 +210,19 @@ pub fn report(spec: &FleetSpec, rows: &[Row], wall: f64, runs: usize) -> String 
                 verdict(w.worst_ratio <= 1.0)
             );
         }
+    }
+    if let Some(f0) = all.first() {
+        let _ = writeln!(
+            t,
+            "\nWhere the passive target stands: lqr itself is {} below passive, and the preview \
+             of the true road, the limit of any map, {} below passive ({} below lqr). A map can \
+             at best close the gap to that limit; the rest is the design of the state feedback \
+             (the lqr weights of SuspensionController.fmu: 1 m/s² body acceleration, 0.05 m \
+             travel, 5 mm tire deflection, 2000 N force), not the map.",
+            pct(f0.lqr_vs_passive),
+            pct(f0.true_vs_passive),
+            pct(f0.true_vs_lqr)
+        );
     }
     let _ = writeln!(t, "\n## Learning curve (Wk RMS, m/s²)\n");
     let mut header = "| vehicle | ms (kg) | passive | skyhook | lqr | preview_true |".to_owned();

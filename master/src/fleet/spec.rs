@@ -63,7 +63,10 @@ impl FleetSpec {
             bail!("vehicles = {}: give 1 to 1000", self.vehicles);
         }
         if !(self.mass_variation.is_finite() && (0.0..0.9).contains(&self.mass_variation)) {
-            bail!("mass_variation = {}: give 0 to 0.9 (a fraction)", self.mass_variation);
+            bail!(
+                "mass_variation = {}: give 0 to 0.9 (a fraction)",
+                self.mass_variation
+            );
         }
         self.class()?;
         let positive = [
@@ -86,11 +89,22 @@ impl FleetSpec {
                 self.length / self.speed
             );
         }
-        if self.gnss_errors.is_empty() || self.gnss_errors.iter().any(|g| !(g.is_finite() && *g >= 0.0 && *g <= 10.0)) {
-            bail!("gnss_errors = {:?} m: give at least one level, each 0 to 10 m (the map reader searches +-12 m)", self.gnss_errors);
+        if self.gnss_errors.is_empty()
+            || self
+                .gnss_errors
+                .iter()
+                .any(|g| !(g.is_finite() && *g >= 0.0 && *g <= 10.0))
+        {
+            bail!(
+                "gnss_errors = {:?} m: give at least one level, each 0 to 10 m (the map reader searches +-12 m)",
+                self.gnss_errors
+            );
         }
         if !(self.gnss_walk.is_finite() && self.gnss_walk >= 0.0) {
-            bail!("gnss_walk = {}: must be >= 0 (m/sqrt(s) per m of error)", self.gnss_walk);
+            bail!(
+                "gnss_walk = {}: must be >= 0 (m/sqrt(s) per m of error)",
+                self.gnss_walk
+            );
         }
         Ok(())
     }

@@ -28,7 +28,11 @@ pub fn fleet(count: usize, variation: f64, seed: u64) -> Vec<Vehicle> {
                 number,
                 ms: nominal * (1.0 + variation * (2.0 * u - 1.0)),
                 sensor_seed: seed.wrapping_mul(1000).wrapping_add(k),
-                gnss_sign: if standard_normal(seed, 3, k) >= 0.0 { 1.0 } else { -1.0 },
+                gnss_sign: if standard_normal(seed, 3, k) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                },
             }
         })
         .collect()
@@ -41,9 +45,14 @@ fn normal_cdf(z: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.327_591_1 * x);
     let poly = t
         * (0.254_829_592
-            + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
     let erf = 1.0 - poly * (-x * x).exp();
-    if z >= 0.0 { 0.5 * (1.0 + erf) } else { 0.5 * (1.0 - erf) }
+    if z >= 0.0 {
+        0.5 * (1.0 + erf)
+    } else {
+        0.5 * (1.0 - erf)
+    }
 }
 
 #[cfg(test)]
