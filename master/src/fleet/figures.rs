@@ -82,15 +82,18 @@ pub fn comfort_handling(rows: &[Row], gnss_levels: &[f64]) -> Figure {
     }
 }
 
-/// Writes both figures as SVG into `dir`.
+/// Writes both figures as SVG and PNG into `dir`.
 pub fn write(rows: &[Row], gnss_levels: &[f64], dir: &Path) -> anyhow::Result<()> {
     for (figure, name) in [
-        (learning_curve(rows, gnss_levels), "learning_curve.svg"),
-        (comfort_handling(rows, gnss_levels), "comfort_handling.svg"),
+        (learning_curve(rows, gnss_levels), "learning_curve"),
+        (comfort_handling(rows, gnss_levels), "comfort_handling"),
     ] {
         figure
-            .write_svg(&dir.join(name))
-            .with_context(|| format!("drawing {name}"))?;
+            .write_svg(&dir.join(format!("{name}.svg")))
+            .with_context(|| format!("drawing {name}.svg"))?;
+        figure
+            .write_png(&dir.join(format!("{name}.png")))
+            .with_context(|| format!("drawing {name}.png"))?;
     }
     Ok(())
 }

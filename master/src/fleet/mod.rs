@@ -77,9 +77,8 @@ pub fn run(spec: &FleetSpec, dir: &Path, threads: usize) -> anyhow::Result<Fleet
         }
     }
     let total = vehicles.len() * (4 + spec.gnss_errors.len());
-    let context = Context_ {
+    let context = Study {
         spec,
-        dir,
         runs_dir: &runs_dir,
         maps_dir: &maps_dir,
         truth: &truth,
@@ -136,10 +135,9 @@ struct Done {
     figures: Figures,
 }
 
-/// What every job needs. (Named with a trailing underscore: `Context` is anyhow's trait.)
-struct Context_<'a> {
+/// What every job of the study needs.
+struct Study<'a> {
     spec: &'a FleetSpec,
-    dir: &'a Path,
     runs_dir: &'a Path,
     maps_dir: &'a Path,
     truth: &'a Path,
@@ -149,11 +147,11 @@ struct Context_<'a> {
     started: Instant,
 }
 
-impl Context_<'_> {
+impl Study<'_> {
     fn job(&self, job: &Job, vehicles: &[Vehicle]) -> anyhow::Result<Vec<Done>> {
         match job {
             Job::Baseline(v, c) => {
-                let map = (*c == Controller::PreviewTrue).then(|| MapUse {
+                let map = (*c == Controller::PreviewTrue).then_some(MapUse {
                     map: self.truth,
                     gnss_bias: 0.0,
                     gnss_walk: 0.0,
@@ -222,7 +220,6 @@ impl Context_<'_> {
             started.elapsed().as_secs_f64(),
             self.started.elapsed().as_secs_f64(),
         );
-        let _ = self.dir;
         Ok(Done {
             vehicle: v.number,
             controller: c,
