@@ -223,26 +223,41 @@ fn parse(keys: &str) -> Result<engine::experiment::Experiment, String> {
         "stop_time = 1.0\nstep = 1e-3\n[participants.map]\nkind = \"map\"\nmap = \"maps/m.sqlite\"\n\
          road_id = \"r\"\nspeed = 20.0\n{keys}\n"
     );
-    engine::experiment::Experiment::parse(&text, std::path::Path::new("/x/e.toml")).map_err(|e| e.to_string())
+    engine::experiment::Experiment::parse(&text, std::path::Path::new("/x/e.toml"))
+        .map_err(|e| e.to_string())
 }
 
 #[test]
 fn an_experiment_file_names_the_map_and_bad_keys_are_refused_with_their_names() {
-    let experiment = parse("ahead = 3\nspacing = 0.01\nprefix = \"zr_ahead_\"\nalign = { length = 30.0 }").unwrap();
-    let entry = experiment.participants.iter().find(|p| p.name == "map").unwrap();
+    let experiment =
+        parse("ahead = 3\nspacing = 0.01\nprefix = \"zr_ahead_\"\nalign = { length = 30.0 }")
+            .unwrap();
+    let entry = experiment
+        .participants
+        .iter()
+        .find(|p| p.name == "map")
+        .unwrap();
     let spec = entry.spec_as::<MapSpec>().unwrap();
     assert_eq!(spec.map, "/x/maps/m.sqlite");
     assert_eq!(spec.confidence, "confidence");
     assert_eq!(spec.align.unwrap().length, 30.0);
     assert_eq!(spec.align.unwrap().interval, 0.5);
     let refused = |keys: &str, needle: &str| {
-        let message = parse(keys).err().unwrap_or_else(|| panic!("accepted: {keys}"));
+        let message = parse(keys)
+            .err()
+            .unwrap_or_else(|| panic!("accepted: {keys}"));
         assert!(message.contains(needle), "{keys}: {message}");
     };
     refused("ahead = 3\nspacing = 0.0", "spacing = 0 s: must be > 0");
     refused("ahead = 0\nspacing = 0.01", "ahead = 0");
     refused("ahead = 3\nspacing = 0.01\ngnss_walk = -1.0", "gnss_walk");
-    refused("ahead = 3\nspacing = 0.01\nconfidence = \"zr_ahead_1\"\nprefix = \"zr_ahead_\"", "same name");
+    refused(
+        "ahead = 3\nspacing = 0.01\nconfidence = \"zr_ahead_1\"\nprefix = \"zr_ahead_\"",
+        "same name",
+    );
     refused("ahead = 3\nspacing = 0.01\ncolour = 1", "colour");
-    refused("ahead = 3\nspacing = 0.01\nalign = { length = -1.0 }", "align.length");
+    refused(
+        "ahead = 3\nspacing = 0.01\nalign = { length = -1.0 }",
+        "align.length",
+    );
 }

@@ -32,19 +32,47 @@ pub fn learning_curve(rows: &[Row], gnss_levels: &[f64]) -> Figure {
                 .collect(),
         });
     }
+    // The masses differ from vehicle to vehicle; against the same vehicle's lqr the learning shows.
+    let lqr = select(rows, "lqr", first);
+    let relative = |c: &str, g: f64| -> Vec<(f64, f64)> {
+        select(rows, c, g)
+            .iter()
+            .filter_map(|r| {
+                let l = lqr.iter().find(|l| l.vehicle == r.vehicle)?;
+                Some((r.vehicle as f64, r.figures.wk_rms / l.figures.wk_rms))
+            })
+            .collect()
+    };
+    let mut ratios = vec![Series {
+        label: Text::plain("preview_true"),
+        points: relative("preview_true", first),
+    }];
+    for &g in gnss_levels {
+        ratios.push(Series {
+            label: Text::plain(&format!("preview_map, GNSS {g} m")),
+            points: relative("preview_map", g),
+        });
+    }
     Figure {
         title: Text::plain("Learning the road: comfort of each vehicle of the fleet"),
         x_label: Text::plain("vehicle (it previews with the map of the vehicles before it)"),
-        panels: vec![Panel {
-            y_label: Text::plain("Wk-weighted RMS body acceleration (m/s²)"),
-            series,
-        }],
+        panels: vec![
+            Panel {
+                y_label: Text::plain("Wk-weighted RMS body acceleration (m/s²)"),
+                series,
+            },
+            Panel {
+                y_label: Text::plain("Wk RMS / the same vehicle's lqr (1)"),
+                series: ratios,
+            },
+        ],
         x_range: None,
     }
 }
 
-/// Wk RMS against RMS dynamic tire load, each controller's vehicles in order of body mass
-/// (the learned map at the first GNSS level, vehicles 2..K: vehicle 1 has no map).
+/// Wk RMS against RMS dynamic tire load: each baseline over the vehicles in order of body mass,
+/// the learned map (first GNSS level) over vehicles 2..K in order, as it learns (vehicle 1 has
+/// no map).
 pub fn comfort_handling(rows: &[Row], gnss_levels: &[f64]) -> Figure {
     let first = gnss_levels.first().copied().unwrap_or(0.0);
     let curve = |controller: &str, skip_first: bool| {
@@ -52,7 +80,11 @@ pub fn comfort_handling(rows: &[Row], gnss_levels: &[f64]) -> Figure {
             .into_iter()
             .filter(|r| !(skip_first && r.vehicle == 1))
             .collect();
-        picked.sort_by(|a, b| a.ms.total_cmp(&b.ms));
+        // The baselines trace the fleet's masses; the learned map its learning, vehicle by
+        // vehicle (sorted by mass it would zig-zag between early and late vehicles).
+        if !skip_first {
+            picked.sort_by(|a, b| a.ms.total_cmp(&b.ms));
+        }
         picked
             .iter()
             .map(|r| (r.figures.rms_dynamic_tire_load, r.figures.wk_rms))
@@ -66,7 +98,9 @@ pub fn comfort_handling(rows: &[Row], gnss_levels: &[f64]) -> Figure {
         })
         .collect();
     series.push(Series {
-        label: Text::plain(&format!("preview_map, GNSS {first} m")),
+        label: Text::plain(&format!(
+            "preview_map, GNSS {first} m, vehicles 2..K in order"
+        )),
         points: curve("preview_map", true),
     });
     Figure {
