@@ -58,11 +58,11 @@ pub fn learning_curve(rows: &[Row], gnss_levels: &[f64]) -> Figure {
         x_label: Text::plain("vehicle (it previews with the map of the vehicles before it)"),
         panels: vec![
             Panel {
-                y_label: Text::plain("Wk-weighted RMS body acceleration (m/s²)"),
+                y_label: Text::plain("Wk RMS of zs'' (m/s²)"),
                 series,
             },
             Panel {
-                y_label: Text::plain("Wk RMS / the same vehicle's lqr (1)"),
+                y_label: Text::plain("Wk RMS / its lqr's (1)"),
                 series: ratios,
             },
         ],
