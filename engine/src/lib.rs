@@ -33,6 +33,7 @@ pub mod importer;
 pub mod input;
 pub mod isolate;
 pub mod loader;
+pub mod map;
 pub mod pacer;
 pub mod participant;
 pub mod pass;

@@ -44,6 +44,8 @@ enum Command {
     SweepMerge(cli::sweep::merge::Args),
     /// Plot a study's trade-off: a scatter with the Pareto front, or a carpet (PNG or SVG).
     SweepPlot(cli::sweep::plot::Args),
+    /// The fleet study: K vehicles learn the road, previewing with the map of those before.
+    Fleet(cli::fleet::Args),
 }
 
 /// The command line, every subcommand taking negative numbers as values (`--start-values kb
@@ -97,6 +99,7 @@ fn main() -> std::process::ExitCode {
         Command::Sweep(args) => cli::sweep::run(args),
         Command::SweepMerge(args) => cli::sweep::merge::run(args),
         Command::SweepPlot(args) => cli::sweep::plot::run(args),
+        Command::Fleet(args) => cli::fleet::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::from(exit::OK),
