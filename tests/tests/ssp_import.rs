@@ -18,7 +18,10 @@ fn same_run_through_ssp(algorithm: &str, nonlinear: bool) {
     qcar(&["run", &path(&ssp), "--output-file", &path(&from_ssp)]);
     let (ours, theirs) = (Columns::read_csv(&from_toml), Columns::read_csv(&from_ssp));
     assert!(ours.columns.len() > 3, "{:?}", ours.columns.keys());
-    assert!(theirs.columns.contains_key("road.zr"), "the sampled road is `road.zr`");
+    assert!(
+        theirs.columns.contains_key("road.zr"),
+        "the sampled road is `road.zr`"
+    );
     for (name, column) in &ours.columns {
         // The archive carries the road only as the input it is to the FMUs (`road.zr`); the
         // road's other outputs feed nothing and are not exported.

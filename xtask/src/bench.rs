@@ -47,7 +47,7 @@ pub struct BenchOptions {
 }
 
 /// The parts of a bench run, in order, as `--only` names them.
-pub const PARTS: [&str; 7] = [
+pub const PARTS: [&str; 8] = [
     "coupled", "alone", "sweeps", "memory", "plant", "dcp", "sweep", "isolate",
 ];
 

@@ -195,6 +195,8 @@ fn fmu_entry(c: &Component) -> Entry {
             .collect(),
         spec: Arc::new(FmuSpec {
             path: c.source.clone(),
+            isolate: false,
+            call_timeout: None,
         }),
     }
 }
