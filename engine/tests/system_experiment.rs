@@ -410,7 +410,12 @@ fn the_example_experiments_read() {
     let mut count = 0;
     for entry in std::fs::read_dir(&folder).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
+        // `fleet_*.toml` are `qcar fleet` study files (K vehicles, a road, GNSS levels), from
+        // which the fleet writes one experiment per run: not experiments themselves.
+        let study = path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("fleet_"));
+        if path.extension().is_some_and(|e| e == "toml") && !study {
             let experiment = Experiment::read(&path).unwrap_or_else(|e| panic!("{e}"));
             assert!(experiment.stop_time > experiment.start_time);
             count += 1;
