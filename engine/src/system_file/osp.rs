@@ -10,12 +10,12 @@
 
 use std::path::{Path, PathBuf};
 
-use roxmltree::{Document, Node};
+use roxmltree::Node;
 
 use super::error::SystemFileError;
 use super::flat::{Component, Flat, Link};
 use super::ssv::ParameterValue;
-use super::xml::{Xml, child, children, elements, text};
+use super::xml::{self, Xml, child, children, elements, text};
 use crate::algorithm::Method;
 use crate::experiment::StartValue;
 use crate::importer::Fmu;
@@ -23,16 +23,8 @@ use crate::transform::Transform;
 
 /// Reads the OSP file at `path`.
 pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, SystemFileError> {
-    let source = std::fs::read_to_string(path).map_err(|e| SystemFileError {
-        file: path.to_path_buf(),
-        line: 0,
-        message: format!("cannot read the OSP system structure: {e}"),
-    })?;
-    let doc = Document::parse(&source).map_err(|e| SystemFileError {
-        file: path.to_path_buf(),
-        line: e.pos().row as usize,
-        message: format!("not well-formed XML: {e}"),
-    })?;
+    let source = xml::read_text(path, "OSP system structure")?;
+    let doc = xml::parse(path, &source)?;
     let xml = Xml::new(path, &doc);
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {

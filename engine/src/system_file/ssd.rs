@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use modeldesc::BaseUnit;
-use roxmltree::{Document, Node};
+use roxmltree::Node;
 
 use super::error::SystemFileError;
 use super::flat::{Component, Flat, SampledInputs};
@@ -18,7 +18,7 @@ use super::fmu_units::Descriptions;
 use super::ssv::{self, ParameterValue};
 use super::units::base_unit;
 use super::wiring::{self, Edge, Key, Units};
-use super::xml::{Xml, child, children, elements};
+use super::xml::{self, Xml, child, children, elements};
 use crate::algorithm::Method;
 use crate::transform::Transform;
 
@@ -29,16 +29,8 @@ const OSP_ANNOTATION: &str = "com.opensimulationplatform";
 
 /// Reads the SSD at `path` (relative paths in it are relative to its folder).
 pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, SystemFileError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SystemFileError {
-        file: path.to_path_buf(),
-        line: 0,
-        message: format!("cannot read the system structure: {e}"),
-    })?;
-    let doc = Document::parse(&text).map_err(|e| SystemFileError {
-        file: path.to_path_buf(),
-        line: e.pos().row as usize,
-        message: format!("not well-formed XML: {e}"),
-    })?;
+    let text = xml::read_text(path, "system structure")?;
+    let doc = xml::parse(path, &text)?;
     let xml = Xml::new(path, &doc);
     let root = doc.root_element();
     if root.tag_name().name() != "SystemStructureDescription" {
@@ -295,11 +287,7 @@ impl Reader<'_, '_> {
                 format!("cannot read the parameter set {}: {e}", path.display()),
             )
         })?;
-        let doc = Document::parse(&text).map_err(|e| SystemFileError {
-            file: path.clone(),
-            line: e.pos().row as usize,
-            message: format!("not well-formed XML: {e}"),
-        })?;
+        let doc = xml::parse(&path, &text)?;
         let xml = Xml::new(&path, &doc);
         let root = doc.root_element();
         if root.tag_name().name() != "ParameterSet" {

@@ -8,6 +8,24 @@ use roxmltree::{Document, Node};
 
 use super::error::SystemFileError;
 
+/// The text of the file at `path`; `what` names the file in the error.
+pub(super) fn read_text(path: &Path, what: &str) -> Result<String, SystemFileError> {
+    std::fs::read_to_string(path).map_err(|e| SystemFileError {
+        file: path.to_path_buf(),
+        line: 0,
+        message: format!("cannot read the {what}: {e}"),
+    })
+}
+
+/// `text` (of the file at `path`) parsed, a syntax error located at its line.
+pub(super) fn parse<'t>(path: &Path, text: &'t str) -> Result<Document<'t>, SystemFileError> {
+    Document::parse(text).map_err(|e| SystemFileError {
+        file: path.to_path_buf(),
+        line: e.pos().row as usize,
+        message: format!("not well-formed XML: {e}"),
+    })
+}
+
 /// A parsed file and its name, to locate errors.
 pub(super) struct Xml<'a> {
     pub file: PathBuf,
