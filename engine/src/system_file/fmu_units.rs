@@ -2,21 +2,19 @@
 //! declared type's) and the FMU's `UnitDefinitions`: where an SSD does not restate a
 //! connector's unit, the FMU says what it is.
 
-use std::cell::RefCell;
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use modeldesc::{BaseUnit, ModelDescription, SimpleTypeKind, VariableKind};
 
-use crate::importer::Fmu;
+use crate::loader::Loader;
 
-/// Model descriptions opened on first need, one per FMU file.
-#[derive(Default)]
-pub(super) struct Descriptions {
-    opened: RefCell<HashMap<PathBuf, Option<ModelDescription>>>,
+/// Model descriptions opened on first need through the run's loader, whose cache the run then
+/// instantiates from (each FMU is unpacked once).
+pub(super) struct Descriptions<'l> {
+    pub loader: &'l Loader,
 }
 
-impl Descriptions {
+impl Descriptions<'_> {
     /// The value of the item named `item` of the enumeration type of `variable` in the FMU at
     /// `path`.
     pub fn item_value(&self, path: &Path, variable: &str, item: &str) -> Option<i32> {
@@ -37,11 +35,8 @@ impl Descriptions {
     }
 
     fn with<T>(&self, path: &Path, f: impl FnOnce(&ModelDescription) -> Option<T>) -> Option<T> {
-        let mut opened = self.opened.borrow_mut();
-        let description = opened
-            .entry(path.to_path_buf())
-            .or_insert_with(|| Fmu::open(path).ok().map(|f| f.description().clone()));
-        f(description.as_ref()?)
+        let fmu = self.loader.open(path).ok()?;
+        f(fmu.description())
     }
 
     /// The unit of `variable` in the FMU at `path` and its definition, if both are known.

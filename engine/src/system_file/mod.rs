@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 
 use crate::experiment::Experiment;
 use crate::importer::archive::Unpacked;
+use crate::loader::Loader;
 
 pub use error::SystemFileError;
 pub use flat::Defaults;
@@ -59,8 +60,14 @@ pub struct SystemFile {
     _unpacked: Option<Unpacked>,
 }
 
-/// Reads the system file at `path`; `defaults` fill what it does not say.
-pub fn read(path: &Path, defaults: &Defaults) -> Result<SystemFile, SystemFileError> {
+/// Reads the system file at `path`; `defaults` fill what it does not say. The FMUs whose model
+/// descriptions the file needs (an OSP file's orientation, units, enumeration items) are opened
+/// through `loader`, which the run then instantiates from.
+pub fn read(
+    path: &Path,
+    defaults: &Defaults,
+    loader: &Loader,
+) -> Result<SystemFile, SystemFileError> {
     let whole = |message: String| SystemFileError {
         file: path.to_path_buf(),
         line: 0,
@@ -72,7 +79,7 @@ pub fn read(path: &Path, defaults: &Defaults) -> Result<SystemFile, SystemFileEr
     let (flat, unpacked) = match format {
         Format::Ssp => {
             let (ssd, unpacked) = locate_ssd(path).map_err(whole)?;
-            let flat = ssd::read(&ssd, &mut warnings)
+            let flat = ssd::read(&ssd, loader, &mut warnings)
                 .map_err(|e| as_user_sees(e, unpacked.as_ref(), path))?;
             (flat, unpacked)
         }
@@ -82,7 +89,7 @@ pub fn read(path: &Path, defaults: &Defaults) -> Result<SystemFile, SystemFileEr
             } else {
                 path.to_path_buf()
             };
-            (osp::read(&file, &mut warnings)?, None)
+            (osp::read(&file, loader, &mut warnings)?, None)
         }
     };
     let mut experiment = flat.into_experiment(defaults)?;

@@ -9,6 +9,7 @@
 //! the file writes them in; a `causality` attribute that disagrees is a warning.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use roxmltree::Node;
 
@@ -19,10 +20,15 @@ use super::xml::{self, Xml, child, children, elements, text};
 use crate::algorithm::Method;
 use crate::experiment::StartValue;
 use crate::importer::Fmu;
+use crate::loader::Loader;
 use crate::transform::Transform;
 
 /// Reads the OSP file at `path`.
-pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, SystemFileError> {
+pub(super) fn read(
+    path: &Path,
+    loader: &Loader,
+    warnings: &mut Vec<String>,
+) -> Result<Flat, SystemFileError> {
     let source = xml::read_text(path, "OSP system structure")?;
     let doc = xml::parse(path, &source)?;
     let xml = Xml::new(path, &doc);
@@ -52,7 +58,7 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
             }
             "Simulators" => {
                 for s in children(e, "Simulator") {
-                    let (component, fmu) = simulator(&xml, s, &folder)?;
+                    let (component, fmu) = simulator(&xml, s, &folder, loader)?;
                     flat.components.push(component);
                     fmus.push(fmu);
                 }
@@ -87,7 +93,12 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
     Ok(flat)
 }
 
-fn simulator(xml: &Xml, s: Node, folder: &Path) -> Result<(Component, Fmu), SystemFileError> {
+fn simulator(
+    xml: &Xml,
+    s: Node,
+    folder: &Path,
+    loader: &Loader,
+) -> Result<(Component, Arc<Fmu>), SystemFileError> {
     let name = xml.required(s, "name")?;
     let source = xml.required(s, "source")?;
     let relative = source.strip_prefix("file:").unwrap_or(source);
@@ -98,7 +109,9 @@ fn simulator(xml: &Xml, s: Node, folder: &Path) -> Result<(Component, Fmu), Syst
         ));
     }
     let path = folder.join(relative);
-    let fmu = Fmu::open(&path).map_err(|e| xml.error(s, format!("simulator `{name}`: {e}")))?;
+    let fmu = loader
+        .open(&path)
+        .map_err(|e| xml.error(s, format!("simulator `{name}`: {e}")))?;
     let mut starts = Vec::new();
     if let Some(list) = child(s, "InitialValues") {
         for v in children(list, "InitialValue") {
@@ -148,7 +161,7 @@ fn connection(
     xml: &Xml,
     c: Node,
     components: &[Component],
-    fmus: &[Fmu],
+    fmus: &[Arc<Fmu>],
     warnings: &mut Vec<String>,
 ) -> Result<Link, SystemFileError> {
     let ends: Vec<Node> = children(c, "Variable").collect();

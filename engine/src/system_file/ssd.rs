@@ -20,6 +20,7 @@ use super::units::base_unit;
 use super::wiring::{self, Edge, Key, Units};
 use super::xml::{self, Xml, child, children, elements};
 use crate::algorithm::Method;
+use crate::loader::Loader;
 use crate::transform::Transform;
 
 /// The annotation type qcar's export writes (and reads back).
@@ -28,7 +29,11 @@ const QCAR_ANNOTATION: &str = "org.qcar.experiment";
 const OSP_ANNOTATION: &str = "com.opensimulationplatform";
 
 /// Reads the SSD at `path` (relative paths in it are relative to its folder).
-pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, SystemFileError> {
+pub(super) fn read(
+    path: &Path,
+    loader: &Loader,
+    warnings: &mut Vec<String>,
+) -> Result<Flat, SystemFileError> {
     let text = xml::read_text(path, "system structure")?;
     let doc = xml::parse(path, &text)?;
     let xml = Xml::new(path, &doc);
@@ -69,7 +74,7 @@ pub(super) fn read(path: &Path, warnings: &mut Vec<String>) -> Result<Flat, Syst
     reader.system(system, "")?;
     reader.default_experiment(root)?;
     reader.bind_system_parameters()?;
-    reader.finish(warnings)
+    reader.finish(loader, warnings)
 }
 
 /// The SSD's `ssd:Units`, by name.
@@ -436,7 +441,11 @@ impl Reader<'_, '_> {
         Ok(())
     }
 
-    fn finish(mut self, warnings: &mut Vec<String>) -> Result<Flat, SystemFileError> {
+    fn finish(
+        mut self,
+        loader: &Loader,
+        warnings: &mut Vec<String>,
+    ) -> Result<Flat, SystemFileError> {
         let sampled = self.flat.inputs.is_some();
         if !sampled {
             for (input, line) in &self.root_inputs {
@@ -455,7 +464,7 @@ impl Reader<'_, '_> {
                 .iter()
                 .map(|c| (c.name.clone(), c.source.clone()))
                 .collect(),
-            fmus: Descriptions::default(),
+            fmus: Descriptions { loader },
         };
         let links = wiring::resolve(&self.edges, &units, sampled).map_err(|(line, message)| {
             SystemFileError {
@@ -474,7 +483,7 @@ struct ConnectorUnits<'r> {
     declared: &'r HashMap<Key, String>,
     definitions: &'r HashMap<String, BaseUnit>,
     sources: HashMap<String, PathBuf>,
-    fmus: Descriptions,
+    fmus: Descriptions<'r>,
 }
 
 impl Units for ConnectorUnits<'_> {

@@ -67,7 +67,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     refuse_an_fmu(&args.experiment)?;
     // An SSP or OSP file is read into the same experiment; its archive stays unpacked until the
     // run ends.
-    let (mut experiment, _system_file) = read_experiment(args)?;
+    let loader = Loader::default().strict(args.strict);
+    let (mut experiment, _system_file) = read_experiment(args, &loader)?;
     if let Some(stop) = args.stop_time {
         experiment.stop_time = stop;
     }
@@ -87,7 +88,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let Assembled {
         mut system,
         settings,
-    } = experiment.assemble(&environment(args, &Loader::default().strict(args.strict))?)?;
+    } = experiment.assemble(&environment(args, &loader)?)?;
     // Settings and schedule (an algebraic loop) are checked before the results file is touched.
     algorithm::prepare(&system, &settings)?;
     let output = args
@@ -146,7 +147,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 /// The experiment at `args.experiment`, whichever of the three spellings it is in.
-fn read_experiment(args: &Args) -> anyhow::Result<(Experiment, Option<system_file::SystemFile>)> {
+fn read_experiment(
+    args: &Args,
+    loader: &Loader,
+) -> anyhow::Result<(Experiment, Option<system_file::SystemFile>)> {
     if system_file::format_of(&args.experiment).is_none() {
         return Ok((Experiment::read(&args.experiment)?, None));
     }
@@ -154,7 +158,7 @@ fn read_experiment(args: &Args) -> anyhow::Result<(Experiment, Option<system_fil
         stop_time: args.stop_time,
         step: args.step,
     };
-    let file = system_file::read(&args.experiment, &defaults)?;
+    let file = system_file::read(&args.experiment, &defaults, loader)?;
     for warning in &file.warnings {
         crate::eprintln_or_drop!("warning: {warning}");
     }
