@@ -117,6 +117,8 @@ fn nees_of_the_state_and_of_the_smoothed_road_are_within_chi_square_bounds() {
     // Every state random (the accelerometer biases too), so P is invertible.
     let mut params = EstimatorParams::default();
     params.noise.sigma_bias_acc = 0.05;
+    // A lag the 3 s runs hold (the default's 8 s would leave no smoothed sample to check).
+    params.smoother_lag = 1.0;
     let all: Vec<Run> = (0..runs)
         .map(|s| run(params, 1000 + s, steps, every))
         .collect();

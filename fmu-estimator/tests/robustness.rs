@@ -1,7 +1,8 @@
 //! Vehicle parameters off by +-20 %: the estimator is told a car that differs from the plant in
 //! one parameter at a time (class C, 20 m/s, nonlinear plant, the car's sensors). The estimate
-//! must degrade gracefully: at most twice the error with the right car, and below
-//! 80 % of the road's own band RMS (the bound of the accuracy test).
+//! must degrade gracefully: at most twice the error with the right car, the filter's below
+//! 80 % of the road's own band RMS and the smoothed road's below 20 % (the bounds of the
+//! accuracy test). 30 s runs: the smoother's 8 s lag, 20 s of road after the 2 s start.
 
 #![allow(clippy::unwrap_used)]
 
@@ -16,13 +17,14 @@ fn each_vehicle_parameter_off_by_20_percent_degrades_gracefully() {
     let run = |change: &dyn Fn(&mut fmu_plant::Vehicle)| {
         let mut p = support::tuned(class, speed);
         change(&mut p.vehicle);
-        let record = support::drive(class, speed, 11, 12.0, Params::default(), p);
+        let record = support::drive(class, speed, 11, 30.0, Params::default(), p);
         support::band_errors(&record, 2.0)
     };
     let nominal = run(&|_| {});
     println!(
-        "nominal: {:.3} mm (road {:.3} mm)",
+        "nominal: zr_hat {:.3} mm, zr_smoothed {:.3} mm (road {:.3} mm)",
         nominal.filtered * 1e3,
+        nominal.smoothed * 1e3,
         nominal.road * 1e3
     );
     type Field = fn(&mut fmu_plant::Vehicle) -> &mut f64;
@@ -46,6 +48,12 @@ fn each_vehicle_parameter_off_by_20_percent_degrades_gracefully() {
                 "{name} x {factor}: {} m against {} m nominal",
                 e.filtered,
                 nominal.filtered
+            );
+            assert!(
+                e.smoothed < 2.0 * nominal.smoothed && e.smoothed < 0.2 * e.road,
+                "{name} x {factor}: smoothed {} m against {} m nominal",
+                e.smoothed,
+                nominal.smoothed
             );
         }
     }

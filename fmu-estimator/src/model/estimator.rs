@@ -16,7 +16,7 @@ use thiserror::Error;
 use super::discrete::Discrete;
 use super::linear::Continuous;
 use super::params::{EstimatorParams, ParamError};
-use super::smoother::{Entry, MAX_LAG_STEPS, Smoother};
+use super::smoother::{MAX_LAG_STEPS, Sample, Smoother};
 use super::state::{BIAS_DEFLECTION, BIAS_ZS_DDOT, BIAS_ZU_DDOT, ZR};
 use super::{M, Matrix, MeasSquare, MeasVector, N, Vector};
 
@@ -91,9 +91,9 @@ struct Correction {
     x: Vector,
     p: Matrix,
     k: nalgebra::SMatrix<f64, N, M>,
-    /// Cᵀ S⁻¹ ν and Cᵀ S⁻¹ C, what the smoother needs.
-    u: Vector,
-    w: Matrix,
+    /// ν and S⁻¹, what the smoother needs.
+    innovation: MeasVector,
+    s_inv: MeasSquare,
     nis: f64,
 }
 
@@ -192,22 +192,23 @@ impl Estimator {
     }
 
     fn correction(&self) -> Result<Correction, EstimatorError> {
-        let (c, d, r) = (&self.model.c, &self.model.d, self.r());
+        let (c, d) = (&self.model.c, &self.model.d);
         let (x, p) = (&self.prior_x, &self.prior_p);
         let innovation = self.measurement.y() - c * x - d * self.measurement.force;
+        let r = self.r();
         let s = c * p * c.transpose() + r;
         let s_inv = Cholesky::new(s).ok_or(EstimatorError::Singular)?.inverse();
+        let nis = innovation.dot(&(s_inv * innovation));
         let k = p * c.transpose() * s_inv;
         let i_kc = Matrix::identity() - k * c;
         let p_post = i_kc * p * i_kc.transpose() + k * r * k.transpose();
-        let ct_s_inv = c.transpose() * s_inv;
         Ok(Correction {
             x: x + k * innovation,
             p: (p_post + p_post.transpose()) * 0.5,
             k,
-            u: ct_s_inv * innovation,
-            w: ct_s_inv * c,
-            nis: innovation.dot(&(s_inv * innovation)),
+            innovation,
+            s_inv,
+            nis,
         })
     }
 
@@ -217,7 +218,7 @@ impl Estimator {
         let sigma = corr.p.diagonal().map(|v| v.max(0.0).sqrt());
         let (smoothed_time, smoothed, var) = match self.smoother.lag_steps {
             Some(0) => None,
-            _ => self.smoother.oldest(&corr.u, &corr.w),
+            _ => self.smoother.report(),
         }
         .unwrap_or((self.time, corr.x[ZR], corr.p[(ZR, ZR)]));
         Ok(Estimate {
@@ -241,15 +242,20 @@ impl Estimator {
         };
         let corr = self.correction()?;
         let discrete = self.discrete(h).clone();
-        let phi = discrete.ad * (Matrix::identity() - corr.k * self.model.c);
-        let present = Entry {
-            time: self.time,
-            zr: corr.x[ZR],
-            var: corr.p[(ZR, ZR)],
-            cov: (phi * self.prior_p.column(ZR)).into(),
-        };
         self.smoother.lag_steps = Some(lag_steps);
-        self.smoother.absorb(&corr.u, &corr.w, &phi, present);
+        if lag_steps > 0 {
+            let present = Sample {
+                time: self.time,
+                zr: self.prior_x[ZR],
+                filtered: (corr.x[ZR], corr.p[(ZR, ZR)]),
+                p_row: self.prior_p.column(ZR).into(),
+                nu: corr.innovation.into(),
+                s_inv: corr.s_inv.into(),
+                gain: corr.k.into(),
+                transition: 0,
+            };
+            self.smoother.absorb(present, &discrete.ad, &self.model.c);
+        }
         self.prior_x = discrete.ad * corr.x + discrete.bd * self.measurement.force;
         let p = discrete.ad * corr.p * discrete.ad.transpose() + discrete.qd;
         self.prior_p = (p + p.transpose()) * 0.5;
@@ -328,16 +334,15 @@ impl TryFrom<Saved> for Estimator {
             .iter()
             .chain(s.prior_p.iter().flatten())
             .all(|v| v.is_finite());
-        let entries_finite = s.smoother.entries.iter().all(|e| {
-            e.time.is_finite()
-                && e.zr.is_finite()
-                && e.var.is_finite()
-                && e.cov.iter().all(|v| v.is_finite())
-        });
-        if !finite || !entries_finite {
+        if !finite || !s.smoother.is_finite() {
             return Err(EstimatorError::State("a value is not finite".into()));
         }
-        if s.smoother.entries.len() > MAX_LAG_STEPS
+        if !s.smoother.is_consistent() {
+            return Err(EstimatorError::State(
+                "the smoother's samples do not fit its lag".into(),
+            ));
+        }
+        if s.smoother.held.len() > MAX_LAG_STEPS
             || s.smoother.lag_steps.is_some_and(|l| l > MAX_LAG_STEPS)
         {
             return Err(EstimatorError::State(

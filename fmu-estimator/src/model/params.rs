@@ -112,15 +112,18 @@ pub struct Noise {
 
 impl Noise {
     /// The defaults, matching the sensors of `experiments/estimate_iso_c.toml`: production
-    /// MEMS accelerometers (about 0.05 m/s^2 per sample at 1 kHz, with quantization) and a
-    /// Hall-effect ride-height sensor (0.2 mm).
+    /// MEMS accelerometers (about 0.05 m/s^2 per sample at 1 kHz, with quantization; an offset
+    /// of 1 mg = 0.01 m/s^2 after calibration) and a Hall-effect ride-height sensor (0.2 mm).
+    /// The accelerometers' biases are estimated: left out, a bias is read as a force and,
+    /// through a smoother seconds long, as a drift of the road (class C smoothed 0.35 of the
+    /// road in band without, 0.10 with).
     pub const DEFAULT: Noise = Noise {
         sigma_zs_ddot: 0.05,
         sigma_zu_ddot: 0.05,
         sigma_susp_deflection: 2e-4,
         sigma_force: 50.0,
         tau_force: 0.05,
-        sigma_bias_acc: 0.0,
+        sigma_bias_acc: 0.01,
         sigma_bias_deflection: 2e-3,
     };
 }
@@ -133,7 +136,9 @@ pub struct EstimatorParams {
     pub road: RoadModel,
     pub noise: Noise,
     /// How far behind the present the smoothed road is, s (rounded to whole communication
-    /// steps; 0 = the filtered estimate).
+    /// steps; 0 = the filtered estimate). Seconds, not tenths: the car's height above the
+    /// road's long waves needs that much later data to be told from the road (see
+    /// [`super::smoother`]); 8 s reach the quality of smoothing over the whole run.
     pub smoother_lag: f64,
 }
 
@@ -142,7 +147,7 @@ impl EstimatorParams {
         vehicle: Vehicle::DEFAULT,
         road: RoadModel::DEFAULT,
         noise: Noise::DEFAULT,
-        smoother_lag: 0.5,
+        smoother_lag: 8.0,
     };
 
     /// Checks every parameter; the first bad one is reported by name.
