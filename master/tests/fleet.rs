@@ -106,7 +106,8 @@ fn the_short_fleet_is_deterministic_and_its_summary_is_its_csvs() {
     let value = |r: &HashMap<&str, &str>, k: &str| r[k].parse::<f64>().unwrap();
     let mut wk = HashMap::new();
     for r in &rows {
-        let trace = Trace::read_csv(&one.join(r["csv"])).unwrap();
+        // The road is 100 m at 20 m/s: 5 s (a learning run drives on for its smoother).
+        let trace = Trace::read_csv(&one.join(r["csv"])).unwrap().until(5.0);
         let a = trace.column("plant.zs_ddot").unwrap();
         let h = trace.uniform_step().unwrap();
         assert!((h - 2e-3).abs() < 1e-12);
@@ -143,7 +144,9 @@ fn the_short_fleet_is_deterministic_and_its_summary_is_its_csvs() {
     let lqr = Trace::read_csv(&one.join("runs/v01_lqr.csv")).unwrap();
     for gnss in ["0", "5"] {
         let first =
-            Trace::read_csv(&one.join(format!("runs/v01_preview_map_gnss{gnss}m.csv"))).unwrap();
+            Trace::read_csv(&one.join(format!("runs/v01_preview_map_gnss{gnss}m.csv")))
+                .unwrap()
+                .until(5.0);
         assert_eq!(
             first.column("controller.F").unwrap(),
             lqr.column("controller.F").unwrap()

@@ -11,6 +11,10 @@ use fmu_controller::laws::preview::{PREVIEW_SAMPLES, Preview};
 use super::spec::FleetSpec;
 use super::vehicle::Vehicle;
 
+/// The estimator's smoother lag, s: RoadEstimator.fmu's default, with which the smoothed road
+/// is as good as a smoothing of the whole run (README, "Learning the road").
+pub const SMOOTHER_LAG: f64 = 8.0;
+
 /// The controllers compared on every vehicle, in the order of the summary.
 pub const CONTROLLERS: [Controller; 5] = [
     Controller::Passive,
@@ -108,7 +112,10 @@ pub fn experiment_text(
         vehicle.ms,
         controller.name()
     );
-    let _ = writeln!(text, "stop_time = {:?}", spec.length / spec.speed);
+    // A learning vehicle drives on past the road for its smoother's lag, so that its pass
+    // covers the whole road; it is measured over the road only (`Figures::from_csv`).
+    let drive_on = if controller.learns() { SMOOTHER_LAG } else { 0.0 };
+    let _ = writeln!(text, "stop_time = {:?}", spec.length / spec.speed + drive_on);
     let _ = writeln!(text, "step = {:?}", spec.step);
     let mut variables = vec![
         "plant.zs_ddot",
@@ -219,10 +226,11 @@ fn write_estimation(text: &mut String, spec: &FleetSpec, vehicle: &Vehicle, map:
     let _ = writeln!(
         text,
         "[fmus.estimator]\npath = {:?}\n[fmus.estimator.start]\nroad_class = \"{}\"\nspeed = {:?}\n\
-         sigma_zs_ddot = 0.05\nsigma_zu_ddot = 0.05\nsigma_susp_deflection = 2e-4\nsmoother_lag = 0.5\n",
+         sigma_zs_ddot = 0.05\nsigma_zu_ddot = 0.05\nsigma_susp_deflection = 2e-4\nsmoother_lag = {:?}\n",
         path(&spec.estimator),
         spec.road_class,
         spec.speed,
+        SMOOTHER_LAG,
     );
     let _ = writeln!(
         text,

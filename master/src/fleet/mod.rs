@@ -198,7 +198,7 @@ impl Study<'_> {
             Experiment::parse(&text, &file).with_context(|| format!("{}", file.display()))?;
         crate::cli::thesis::run_experiment(&experiment, &self.loader, Some(&csv))
             .with_context(|| format!("run {}", file.display()))?;
-        let figures = Figures::from_csv(&csv)?;
+        let figures = Figures::from_csv(&csv, self.spec.length / self.spec.speed)?;
         let n = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         let confidence = figures.mean_confidence.map_or(String::new(), |m| {
             format!(", mean preview confidence {m:.3}")

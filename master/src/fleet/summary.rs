@@ -46,9 +46,12 @@ pub struct Figures {
 }
 
 impl Figures {
-    /// From the run's CSV.
-    pub fn from_csv(path: &Path) -> anyhow::Result<Self> {
-        let trace = Trace::read_csv(path).with_context(|| format!("reading {}", path.display()))?;
+    /// From the run's CSV, over its first `end` s (the road of the study; a learning run
+    /// drives on while its smoother finishes).
+    pub fn from_csv(path: &Path, end: f64) -> anyhow::Result<Self> {
+        let trace = Trace::read_csv(path)
+            .with_context(|| format!("reading {}", path.display()))?
+            .until(end);
         let metrics = RunMetrics::compute(&trace, &crate::cli::thesis::columns(), &[])
             .with_context(|| format!("metrics of {}", path.display()))?;
         let accel = trace.column("plant.zs_ddot")?;

@@ -48,6 +48,17 @@ impl Trace {
         }
     }
 
+    /// The samples up to `end` s (inclusive, to 1e-9 s): the part of a run that is measured
+    /// when it drives on past it.
+    pub fn until(&self, end: f64) -> Trace {
+        let keep = self.time.partition_point(|&t| t <= end + 1e-9);
+        Trace {
+            time: self.time[..keep].to_vec(),
+            names: self.names.clone(),
+            columns: self.columns.iter().map(|c| c[..keep].to_vec()).collect(),
+        }
+    }
+
     /// The sample spacing in s, checked to be uniform (to 1e-6 relative), as filters need.
     pub fn uniform_step(&self) -> Result<f64, MetricsError> {
         let first = match self.time.as_slice() {
