@@ -35,6 +35,12 @@ fn known_profile() -> Vec<f64> {
 fn filled_map() -> (tempfile::TempDir, String, Vec<f64>) {
     let folder = tempfile::tempdir().unwrap();
     let path = folder.path().join("map.sqlite").display().to_string();
+    fill(&path);
+    (folder, path, known_profile())
+}
+
+/// Uploads the known profile as one pass into `map` (a file or a server).
+fn fill(map: &str) {
     let heights = known_profile();
     let pass = roadmap::Pass {
         vehicle_id: "survey".into(),
@@ -44,9 +50,8 @@ fn filled_map() -> (tempfile::TempDir, String, Vec<f64>) {
         sigmas: vec![SIGMA; heights.len()],
         heights: heights.clone(),
     };
-    let mut map = roadmap::connect(&path, &roadmap::store::Options::default()).unwrap();
-    map.upload("c", &pass).unwrap();
-    (folder, path, heights)
+    let mut client = roadmap::connect(map, &roadmap::store::Options::default()).unwrap();
+    client.upload("c", &pass).unwrap();
 }
 
 fn spec(map: &str, bias: f64, align: Option<FollowSpec>) -> MapSpec {
@@ -143,6 +148,37 @@ fn the_heights_ahead_are_the_profile_at_the_shifted_positions() {
     // A check of the expectation itself: the 2 mm cells weigh about 0.8 against class C's
     // high-passed relief (about 5 mm RMS).
     assert!((0.7..0.95).contains(&wiener), "{wiener}");
+}
+
+/// The same reader through the V2I server on 127.0.0.1 (the one client of the file and the
+/// server): the same heights ahead and confidence, bit for bit, as from the file.
+#[test]
+fn through_the_server_the_reader_gives_what_the_file_gives() {
+    let (folder, file, _) = filled_map();
+    let server = roadmap::server::RunningServer::start(
+        &folder.path().join("served.sqlite"),
+        "127.0.0.1:0".parse().unwrap(),
+        &roadmap::store::Options::default(),
+    )
+    .unwrap();
+    let url = server.url();
+    fill(&url);
+    let run = |map: &str| {
+        let mut reader = MapReader::new("map", spec(map, 1.5, None));
+        let mut rows = Vec::new();
+        drive(&mut reader, 2.0, &|_| 0.0, &mut |_, values| {
+            rows.push(values.to_vec())
+        });
+        rows
+    };
+    let (from_file, from_server) = (run(&file), run(&url));
+    server.stop().unwrap();
+    assert_eq!(from_file.len(), 2001);
+    assert!(
+        from_file.iter().any(|r| r[AHEAD] > 0.5),
+        "the file's map is read"
+    );
+    assert_eq!(from_file, from_server);
 }
 
 #[test]
