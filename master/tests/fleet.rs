@@ -143,10 +143,9 @@ fn the_short_fleet_is_deterministic_and_its_summary_is_its_csvs() {
     // Vehicle 1 has no map: the same force as lqr at every sample.
     let lqr = Trace::read_csv(&one.join("runs/v01_lqr.csv")).unwrap();
     for gnss in ["0", "5"] {
-        let first =
-            Trace::read_csv(&one.join(format!("runs/v01_preview_map_gnss{gnss}m.csv")))
-                .unwrap()
-                .until(5.0);
+        let first = Trace::read_csv(&one.join(format!("runs/v01_preview_map_gnss{gnss}m.csv")))
+            .unwrap()
+            .until(5.0);
         assert_eq!(
             first.column("controller.F").unwrap(),
             lqr.column("controller.F").unwrap()

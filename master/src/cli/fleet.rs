@@ -44,10 +44,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     crate::eprintln_or_drop!(
-        "fleet: {} vehicles, {} m of class {} road at {} m/s, GNSS {:?} m, {} threads, into {}",
+        "fleet: {} vehicles, {} m of the {} at {} m/s, GNSS {:?} m, {} threads, into {}",
         spec.vehicles,
         spec.length,
-        spec.road_class,
+        spec.road_description(),
         spec.speed,
         spec.gnss_errors,
         threads,

@@ -114,8 +114,16 @@ pub fn experiment_text(
     );
     // A learning vehicle drives on past the road for its smoother's lag, so that its pass
     // covers the whole road; it is measured over the road only (`Figures::from_csv`).
-    let drive_on = if controller.learns() { SMOOTHER_LAG } else { 0.0 };
-    let _ = writeln!(text, "stop_time = {:?}", spec.length / spec.speed + drive_on);
+    let drive_on = if controller.learns() {
+        SMOOTHER_LAG
+    } else {
+        0.0
+    };
+    let _ = writeln!(
+        text,
+        "stop_time = {:?}",
+        spec.length / spec.speed + drive_on
+    );
     let _ = writeln!(text, "step = {:?}", spec.step);
     let mut variables = vec![
         "plant.zs_ddot",
@@ -174,11 +182,24 @@ pub fn experiment_text(
         controller.law(),
         preview_dt()
     );
-    let _ = writeln!(
-        text,
-        "[roads.road]\nkind = \"iso8608\"\nclass = \"{}\"\nspeed = {:?}\nseed = {}\n",
-        spec.road_class, spec.speed, spec.road_seed
-    );
+    match &spec.road {
+        Some(table) => {
+            // Key by key, each value inline (a table's own Display would write its arrays of
+            // tables as `[[...]]` sections).
+            let _ = writeln!(text, "[roads.road]");
+            for (key, value) in table {
+                let _ = writeln!(text, "{key} = {value}");
+            }
+            let _ = writeln!(text);
+        }
+        None => {
+            let _ = writeln!(
+                text,
+                "[roads.road]\nkind = \"iso8608\"\nclass = \"{}\"\nspeed = {:?}\nseed = {}\n",
+                spec.road_class, spec.speed, spec.road_seed
+            );
+        }
+    }
     if let Some(map) = map {
         write_map(&mut text, spec, map, controller.learns());
         if controller.learns() {

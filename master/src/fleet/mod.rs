@@ -97,7 +97,7 @@ pub fn run(spec: &FleetSpec, dir: &Path, threads: usize) -> anyhow::Result<Fleet
             .collect::<anyhow::Result<Vec<_>>>()
     })?;
     let done: Vec<Done> = done.into_iter().flatten().collect();
-    let class = spec.road_class.to_uppercase();
+    let class = spec.road_label();
     let mut rows = Vec::new();
     for &gnss in &spec.gnss_errors {
         for v in &vehicles {
@@ -257,12 +257,21 @@ fn clear_maps(maps: &Path) -> anyhow::Result<()> {
 /// over the run and the horizon beyond, 1 um standard deviation (so the map reader's confidence
 /// in it is 1 to 1e-6), not high-passed.
 fn write_truth(spec: &FleetSpec, path: &Path) -> anyhow::Result<()> {
-    let road = RandomRoad::new(RandomRoadSpec::class(
-        spec.class()?,
-        spec.speed,
-        spec.road_seed,
-    ))
-    .map_err(|e| anyhow::anyhow!("the road: {e}"))?;
+    let height: Box<dyn Fn(f64) -> f64> = match spec.profile()? {
+        Some(profile) => {
+            let speed = spec.speed;
+            Box::new(move |x| profile.height(x / speed))
+        }
+        None => {
+            let road = RandomRoad::new(RandomRoadSpec::class(
+                spec.class()?,
+                spec.speed,
+                spec.road_seed,
+            ))
+            .map_err(|e| anyhow::anyhow!("the road: {e}"))?;
+            Box::new(move |x| road.height_at(x))
+        }
+    };
     let cell = roadmap::DEFAULT_CELL_SIZE;
     let cells = ((spec.length + 20.0) / cell).ceil() as usize;
     let positions: Vec<f64> = (0..=cells).map(|i| i as f64 * cell).collect();
@@ -270,7 +279,7 @@ fn write_truth(spec: &FleetSpec, path: &Path) -> anyhow::Result<()> {
         vehicle_id: "truth".into(),
         time: 0.0,
         speed: spec.speed,
-        heights: positions.iter().map(|&x| road.height_at(x)).collect(),
+        heights: positions.iter().map(|&x| height(x)).collect(),
         sigmas: vec![1e-6; positions.len()],
         positions,
     };

@@ -115,16 +115,14 @@ pub fn report(spec: &FleetSpec, rows: &[Row], wall: f64, runs: usize) -> String 
     let _ = writeln!(t, "# Fleet study: learning the road\n");
     let _ = writeln!(
         t,
-        "{} vehicles (body mass {:.0} % around the default, seed {}), ISO 8608 class {} road \
-         (seed {}), {} m at {} m/s, GNSS error levels {:?} m (each vehicle's bias is the level, \
+        "{} vehicles (body mass {:.0} % around the default, seed {}), {}, {} m at {} m/s, GNSS error levels {:?} m (each vehicle's bias is the level, \
          its sign drawn; random walk {} m/sqrt(s) per m of level). {runs} runs in {wall:.0} s wall \
          time. Figures: `learning_curve.svg`, `comfort_handling.svg`; every number below is in \
          `summary.csv`, each computed from its run's CSV in `runs/`.\n",
         spec.vehicles,
         100.0 * spec.mass_variation,
         spec.seed,
-        spec.road_class,
-        spec.road_seed,
+        spec.road_description(),
         spec.length,
         spec.speed,
         spec.gnss_errors,

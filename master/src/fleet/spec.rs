@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use serde::Deserialize;
 
-use engine::road::RoadClass;
+use engine::road::{Profile, RoadClass};
 
 /// The study as its file gives it.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -18,9 +18,14 @@ pub struct FleetSpec {
     pub seed: u64,
     /// The body masses are uniform in Vehicle::DEFAULT.ms x (1 +- mass_variation).
     pub mass_variation: f64,
-    /// ISO 8608 class of the road (A .. H).
+    /// ISO 8608 class of the road (A .. H), and of the estimator's road model.
     pub road_class: String,
     pub road_seed: u64,
+    /// Another road instead of the ISO 8608 one: an engine road table, in time at `speed`
+    /// (`{ kind = "steps", steps = [{ time = 1.0, height = 0.1 }] }`, the thesis's step road);
+    /// `road_class` is then the estimator's road model only.
+    #[serde(default)]
+    pub road: Option<toml::Table>,
     /// m.
     pub length: f64,
     /// m/s.
@@ -69,6 +74,7 @@ impl FleetSpec {
             );
         }
         self.class()?;
+        self.profile()?;
         let positive = [
             ("length", self.length, "m"),
             ("speed", self.speed, "m/s"),
@@ -114,8 +120,93 @@ impl FleetSpec {
             .map_err(|e| anyhow::anyhow!("road_class = {:?}: {e}", self.road_class))
     }
 
+    /// The road other than ISO 8608's, checked.
+    pub fn profile(&self) -> anyhow::Result<Option<Profile>> {
+        let Some(table) = &self.road else {
+            return Ok(None);
+        };
+        let profile = Profile::deserialize(toml::Value::Table(table.clone()))
+            .map_err(|e| anyhow::anyhow!("road = {table}: {e}"))?;
+        profile
+            .validate()
+            .map_err(|e| anyhow::anyhow!("road = {table}: {e}"))?;
+        Ok(Some(profile))
+    }
+
+    /// What the summary and the report call the road: the ISO 8608 class, or the other
+    /// road's kind.
+    pub fn road_label(&self) -> String {
+        match self.road.as_ref().and_then(|t| t.get("kind")) {
+            Some(toml::Value::String(kind)) => kind.clone(),
+            _ => self.road_class.to_uppercase(),
+        }
+    }
+
+    /// The road in words, for the report and the progress lines.
+    pub fn road_description(&self) -> String {
+        match &self.road {
+            Some(table) => format!(
+                "`{}` road ({}; the estimator's road model ISO 8608 class {})",
+                self.road_label(),
+                table
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                self.road_class.to_uppercase()
+            ),
+            None => format!(
+                "ISO 8608 class {} road (seed {})",
+                self.road_class.to_uppercase(),
+                self.road_seed
+            ),
+        }
+    }
+
     /// The road's id in the maps.
     pub fn road_id(&self) -> String {
-        format!("iso-{}-{}", self.road_class.to_lowercase(), self.road_seed)
+        match &self.road {
+            Some(_) => format!("{}-{}", self.road_label(), self.road_seed),
+            None => format!("iso-{}-{}", self.road_class.to_lowercase(), self.road_seed),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+
+    const BASE: &str = "vehicles = 2\nseed = 1\nmass_variation = 0.2\nroad_class = \"C\"\n\
+        road_seed = 7\nlength = 200.0\nspeed = 20.0\ngnss_errors = [0.0]\nstep = 1e-3\n\
+        output_interval = 2e-3\nplant = \"p.fmu\"\ncontroller = \"c.fmu\"\nestimator = \"e.fmu\"\n";
+
+    fn spec(extra: &str) -> FleetSpec {
+        toml::from_str(&format!("{BASE}{extra}")).unwrap()
+    }
+
+    #[test]
+    fn a_road_table_replaces_the_iso_road_and_names_the_rows_and_the_map() {
+        let iso = spec("");
+        assert_eq!(iso.road_label(), "C");
+        assert_eq!(iso.road_id(), "iso-c-7");
+        let steps = spec("road = { kind = \"steps\", steps = [{ time = 1.0, height = 0.1 }] }\n");
+        steps.validate().unwrap();
+        assert_eq!(steps.road_label(), "steps");
+        assert_eq!(steps.road_id(), "steps-7");
+        let profile = steps.profile().unwrap().unwrap();
+        assert_eq!(profile.height(0.5), 0.0);
+        assert_eq!(profile.height(1.5), 0.1);
+    }
+
+    #[test]
+    fn a_bad_road_table_is_refused_with_what_is_wrong() {
+        let unknown = spec("road = { kind = \"stairs\" }\n");
+        let message = format!("{:#}", unknown.validate().unwrap_err());
+        assert!(message.contains("stairs"), "{message}");
+        let nan = spec("road = { kind = \"steps\", steps = [{ time = nan, height = 0.1 }] }\n");
+        let message = format!("{:#}", nan.validate().unwrap_err());
+        assert!(message.contains("time"), "{message}");
     }
 }
