@@ -5,7 +5,8 @@
 //! waves is unobservable (the accelerometers give it only through a double integration that
 //! drifts), so the filter's estimate at t_k, the best one from the past alone, shrinks all of
 //! the road towards the prior's mean, in band as much as below it (zr_hat is 0.78 of the road
-//! from 0.5 to 20 Hz on class C at 20 m/s with the production sensors). Data after t_k tell
+//! at every frequency from 0.5 to 20 Hz on class C at 20 m/s, on the filter's own model as on
+//! the plant, without bias states). Data after t_k tell
 //! the drift from the road: with 8 s of them the estimate in band is as good as a smoother
 //! over the whole run (0.026 of the road against the filter's 0.22, on the filter's own model).
 //!
@@ -22,8 +23,9 @@
 //!
 //! exact for the time-varying filter (no steady state assumed). Only the road's row of P_k is
 //! needed. Rather than refine every sample at every step (O(L) matrix products per step), the
-//! smoother runs the recursion once per block of B = lag/5 samples, over the L + B held, and
-//! releases the B oldest, each then smoothed with at least L = 4/5 of the lag of later data; it
+//! smoother runs the recursion once per block of B = lag/5 samples, over the lag's samples
+//! held, and releases the B oldest, each then smoothed with at least 4/5 of the lag of later
+//! data; it
 //! hands them out one per step, so the sample reported is always exactly the lag old. The work
 //! per step is that of (L + B)/B = 5 backward steps.
 
