@@ -3,16 +3,18 @@
 //! and step, value references and values, each in its fixed place.
 //!
 //! Layout: 16 32-bit words of header (the state the futex waits on, who sleeps, op, count,
-//! status, byte length, the counts of the carried sets), then 64-bit words: time, step, a
-//! result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
+//! status, byte length, the counts of the carried sets, the call in progress, the spin
+//! allowed), then 64-bit words: time, step, a result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
 //! request, [`CAPACITY`] references and values of the sets carried along (set calls need no
 //! answer, so they wait for the next call that does and travel with it), and [`BYTE_WORDS`]
 //! words of bytes (strings, messages, snapshots).
 //!
 //! Handshake: the parent writes a request and sets the state to REQUEST; the child answers and
-//! sets it to RESPONSE. Each side spins a short while first (an answer of a small FMU comes back
-//! in microseconds, sooner than a futex sleep and wake-up), then sleeps on the futex, and the
-//! writer wakes it only if it says it sleeps, so a busy exchange makes no system call.
+//! sets it to RESPONSE. Each side waits with [`Patience`]: a short spin where cores allow, a few
+//! `sched_yield`s (an answer of a small FMU comes back in microseconds, sooner than a futex sleep
+//! and wake-up), then a sleep on the futex; the writer wakes it only if it says it sleeps, so a
+//! busy exchange makes no futex call. The parent decides whether both sides may spin (a header
+//! word, [`Channel::allow_spin`]).
 
 use std::fs::File;
 use std::io;
@@ -20,6 +22,7 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use super::os::{self, Mapping};
+use super::patience::{Patience, Waited};
 
 /// References (and values) one request carries at most; longer batches are split.
 pub const CAPACITY: usize = 16 * 1024;
@@ -39,6 +42,7 @@ const PRESET_REALS: usize = 8;
 const PRESET_INTEGERS: usize = 9;
 const PRESET_BOOLEANS: usize = 10;
 const CURRENT: usize = 11;
+const MAY_SPIN: usize = 12;
 
 const TIME: usize = 0;
 const STEP: usize = 1;
@@ -57,10 +61,6 @@ pub const SIZE: usize = HEADER_WORDS * 4 + WORDS * 8;
 const REQUEST: u32 = 1;
 const RESPONSE: u32 = 2;
 
-/// The longest a side spins before it sleeps on the futex, and the shortest.
-const SPIN: Duration = Duration::from_micros(50);
-const SPIN_MIN: Duration = Duration::from_micros(1);
-
 /// Which end of the channel this process holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
@@ -73,9 +73,8 @@ pub enum Side {
 pub struct Channel {
     map: Mapping,
     side: Side,
-    /// How long to spin now: doubled when an answer came while spinning, halved when it did
-    /// not (on a busy machine the other side is rarely on a CPU, and a spin is burnt).
-    spin: std::cell::Cell<Duration>,
+    /// How this side waits: spin, yield, sleep ([`Patience`]).
+    patience: Patience,
 }
 
 impl Channel {
@@ -93,7 +92,7 @@ impl Channel {
         Ok(Self {
             map: Mapping::new(file, SIZE)?,
             side,
-            spin: std::cell::Cell::new(SPIN),
+            patience: Patience::default(),
         })
     }
 
@@ -229,19 +228,21 @@ impl Channel {
         };
         let state = self.header(STATE);
         let arrived = || state.load(Ordering::Acquire) == awaited;
-        let spin_start = Instant::now();
-        let budget = self.spin.get();
-        let mut spins = 0u32;
-        while !arrived() {
-            std::hint::spin_loop();
-            spins += 1;
-            if spins.is_multiple_of(64) && spin_start.elapsed() > budget {
-                self.spin.set((budget / 2).max(SPIN_MIN));
-                return self.sleep_until(awaited, mine, deadline, slice, &mut alive);
-            }
+        let may_spin = match self.header(MAY_SPIN).load(Ordering::Relaxed) {
+            0 => None,
+            micros => Some(Duration::from_micros(u64::from(micros))),
+        };
+        match self.patience.wait(may_spin, arrived) {
+            Waited::Arrived => true,
+            Waited::Sleep => self.sleep_until(awaited, mine, deadline, slice, &mut alive),
         }
-        self.spin.set((budget * 2).min(SPIN));
-        true
+    }
+
+    /// Lets both sides spin at most `limit` before they yield (None: no spin), from the next
+    /// exchange on; the parent decides ([`super::proxy`]), the child follows.
+    pub fn allow_spin(&self, limit: Option<Duration>) {
+        let micros = limit.map_or(0, |l| u32::try_from(l.as_micros()).unwrap_or(u32::MAX));
+        self.header(MAY_SPIN).store(micros, Ordering::Relaxed);
     }
 
     fn sleep_until(

@@ -29,6 +29,8 @@ pub mod host;
 pub mod host;
 #[cfg(target_os = "linux")]
 mod os;
+#[cfg(target_os = "linux")]
+mod patience;
 pub mod protocol;
 #[cfg(target_os = "linux")]
 pub mod proxy;

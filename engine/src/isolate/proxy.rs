@@ -7,11 +7,12 @@ use std::any::Any;
 use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::Arc;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use super::channel::{CAPACITY, Channel, Field, Side};
+use super::patience::{SPIN_MAX, SPIN_VARIABLE};
 use super::protocol::{COMPLETED, DISCARDED, Hello, Op, Status, TERMINATED, WireError};
 use crate::participant::{
     EnumerationItem, Participant, ParticipantError, Port, Snapshot, StepOutcome,
@@ -86,6 +87,8 @@ impl Isolated {
         channel.set_point(None);
         channel.send();
         let child = spawn_child(&host, file.path())?;
+        // Counted until the drop (which reaps it), whatever happens from here.
+        CHILDREN.fetch_add(1, Ordering::Relaxed);
         let mut isolated = Self {
             name: host.instance.clone(),
             fmu: host.fmu.clone(),
@@ -128,6 +131,7 @@ impl Isolated {
         self.channel.set(Field::Op, op as u32);
         self.channel.set(Field::Current, op as u32);
         self.channel.set_point(self.point.take());
+        self.channel.allow_spin(spin_limit());
         self.pending.hand_over(&self.channel);
         self.channel.send();
         self.wait(op)
@@ -307,6 +311,26 @@ impl Isolated {
 impl Drop for Isolated {
     fn drop(&mut self) {
         self.end_child();
+        CHILDREN.fetch_sub(1, Ordering::Relaxed);
+    }
+}
+
+/// Isolated children alive in this process (all runs, all threads of a sweep).
+static CHILDREN: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether a side may spin, and how long: only when every child and a parent thread could each
+/// have a core of their own (more cores than children), since a spin is only answered by a
+/// side that is on a CPU (the rule and its measurements: [`super::patience`]).
+/// `QCAR_ISOLATE_SPIN_US` overrides it (0: never spin).
+fn spin_limit() -> Option<Duration> {
+    static SETTING: OnceLock<(usize, Option<u64>)> = OnceLock::new();
+    let (cores, forced) = *SETTING.get_or_init(|| {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        (cores, super::patience::setting(SPIN_VARIABLE))
+    });
+    match forced {
+        Some(micros) => (micros > 0).then(|| Duration::from_micros(micros)),
+        None => (cores > CHILDREN.load(Ordering::Relaxed)).then_some(SPIN_MAX),
     }
 }
 
