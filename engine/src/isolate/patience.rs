@@ -129,3 +129,78 @@ impl Patience {
         false
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A message that comes at the `n`-th look (never if None), counting the looks.
+    fn after(n: Option<u32>, looks: &Cell<u32>) -> impl Fn() -> bool + '_ {
+        move || {
+            looks.set(looks.get() + 1);
+            n.is_some_and(|n| looks.get() >= n)
+        }
+    }
+
+    #[test]
+    fn a_message_already_there_is_taken_at_the_first_look() {
+        let looks = Cell::new(0);
+        let waited = Patience::default().wait(Some(SPIN_MAX), after(Some(1), &looks));
+        assert_eq!(waited, Waited::Arrived);
+        assert_eq!(looks.get(), 1);
+    }
+
+    #[test]
+    fn without_spin_a_side_looks_once_per_yield_then_sleeps() {
+        let looks = Cell::new(0);
+        let waited = Patience::default().wait(None, after(None, &looks));
+        assert_eq!(waited, Waited::Sleep);
+        assert_eq!(looks.get(), YIELDS + 1);
+    }
+
+    #[test]
+    fn a_message_during_the_yields_ends_the_wait() {
+        let looks = Cell::new(0);
+        let waited = Patience::default().wait(None, after(Some(7), &looks));
+        assert_eq!(waited, Waited::Arrived);
+        assert_eq!(looks.get(), 7);
+    }
+
+    #[test]
+    fn an_answer_while_spinning_doubles_the_spin_up_to_the_limit() {
+        let patience = Patience::default();
+        let looks = Cell::new(0);
+        assert_eq!(
+            patience.wait(Some(SPIN_MAX), after(Some(3), &looks)),
+            Waited::Arrived
+        );
+        assert_eq!(patience.spin.get(), SPIN_MIN * 2);
+        for _ in 0..10 {
+            looks.set(0);
+            patience.wait(Some(SPIN_MAX), after(Some(3), &looks));
+        }
+        assert_eq!(patience.spin.get(), SPIN_MAX);
+    }
+
+    #[test]
+    fn spins_that_miss_switch_spinning_off_for_a_while() {
+        let patience = Patience::default();
+        let looks = Cell::new(0);
+        // The shortest spin misses: spinning is off for the next SPIN_PAUSE waits, each of which
+        // looks only once per yield.
+        assert_eq!(
+            patience.wait(Some(SPIN_MAX), after(None, &looks)),
+            Waited::Sleep
+        );
+        assert!(looks.get() > YIELDS + 1, "it spun first");
+        for _ in 0..SPIN_PAUSE {
+            looks.set(0);
+            patience.wait(Some(SPIN_MAX), after(None, &looks));
+            assert_eq!(looks.get(), YIELDS + 1);
+        }
+        // Then it is tried again, from the shortest spin.
+        looks.set(0);
+        patience.wait(Some(SPIN_MAX), after(None, &looks));
+        assert!(looks.get() > YIELDS + 1);
+    }
+}
