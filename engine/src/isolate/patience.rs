@@ -1,6 +1,7 @@
 //! How one side of the channel waits for the other's message: a short spin, then a few
 //! `sched_yield`s, then a futex sleep. What each phase costs was measured with
-//! `cargo xtask bench --only isolate` (BENCHMARKS.md, "Isolated FMUs"):
+//! `cargo xtask bench --only isolate` and `scripts/isolate_rounds.py` (BENCHMARKS.md, "Isolated
+//! FMUs"):
 //!
 //! - A spin answers in a cache line's trip between cores, but only when the other side is on a
 //!   CPU of its own; otherwise it burns CPU time until the scheduler takes it away. With both
@@ -134,6 +135,14 @@ impl Patience {
 mod tests {
     use super::*;
 
+    /// The default habits, whatever QCAR_ISOLATE_YIELDS says.
+    fn patience() -> Patience {
+        Patience {
+            yields: YIELDS,
+            ..Patience::default()
+        }
+    }
+
     /// A message that comes at the `n`-th look (never if None), counting the looks.
     fn after(n: Option<u32>, looks: &Cell<u32>) -> impl Fn() -> bool + '_ {
         move || {
@@ -145,30 +154,31 @@ mod tests {
     #[test]
     fn a_message_already_there_is_taken_at_the_first_look() {
         let looks = Cell::new(0);
-        let waited = Patience::default().wait(Some(SPIN_MAX), after(Some(1), &looks));
+        let waited = patience().wait(Some(SPIN_MAX), after(Some(1), &looks));
         assert_eq!(waited, Waited::Arrived);
         assert_eq!(looks.get(), 1);
     }
 
     #[test]
     fn without_spin_a_side_looks_once_per_yield_then_sleeps() {
+        let patience = patience();
         let looks = Cell::new(0);
-        let waited = Patience::default().wait(None, after(None, &looks));
+        let waited = patience.wait(None, after(None, &looks));
         assert_eq!(waited, Waited::Sleep);
-        assert_eq!(looks.get(), YIELDS + 1);
+        assert_eq!(looks.get(), patience.yields + 1);
     }
 
     #[test]
     fn a_message_during_the_yields_ends_the_wait() {
         let looks = Cell::new(0);
-        let waited = Patience::default().wait(None, after(Some(7), &looks));
+        let waited = patience().wait(None, after(Some(7), &looks));
         assert_eq!(waited, Waited::Arrived);
         assert_eq!(looks.get(), 7);
     }
 
     #[test]
     fn an_answer_while_spinning_doubles_the_spin_up_to_the_limit() {
-        let patience = Patience::default();
+        let patience = patience();
         let looks = Cell::new(0);
         assert_eq!(
             patience.wait(Some(SPIN_MAX), after(Some(3), &looks)),
@@ -184,7 +194,7 @@ mod tests {
 
     #[test]
     fn spins_that_miss_switch_spinning_off_for_a_while() {
-        let patience = Patience::default();
+        let patience = patience();
         let looks = Cell::new(0);
         // The shortest spin misses: spinning is off for the next SPIN_PAUSE waits, each of which
         // looks only once per yield.
@@ -192,15 +202,16 @@ mod tests {
             patience.wait(Some(SPIN_MAX), after(None, &looks)),
             Waited::Sleep
         );
-        assert!(looks.get() > YIELDS + 1, "it spun first");
+        let without_spin = patience.yields + 1;
+        assert!(looks.get() > without_spin, "it spun first");
         for _ in 0..SPIN_PAUSE {
             looks.set(0);
             patience.wait(Some(SPIN_MAX), after(None, &looks));
-            assert_eq!(looks.get(), YIELDS + 1);
+            assert_eq!(looks.get(), without_spin);
         }
         // Then it is tried again, from the shortest spin.
         looks.set(0);
         patience.wait(Some(SPIN_MAX), after(None, &looks));
-        assert!(looks.get() > YIELDS + 1);
+        assert!(looks.get() > without_spin);
     }
 }
