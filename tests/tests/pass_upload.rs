@@ -45,8 +45,9 @@ const SECOND: Car = Car {
 /// One cell of the map's default grid, m.
 const CELL: f64 = 0.05;
 
-/// experiments/estimate_upload_iso_c.toml, 200 m instead of 1 km, for `car` into `map`.
-fn experiment(car: &Car, map: &str, high_pass: f64) -> String {
+/// experiments/estimate_upload_iso_c.toml, 200 m instead of 1 km (and on for the smoother's
+/// 8 s lag: 18 s), for `car` into `map`.
+fn experiment(car: &Car, map: &str, high_pass: f64, estimator_start: &str) -> String {
     let fmus = fmus();
     let plant = fmus
         .plant
@@ -55,7 +56,7 @@ fn experiment(car: &Car, map: &str, high_pass: f64) -> String {
     let [bs, bu, bd] = car.biases;
     format!(
         r#"
-stop_time = 10.0
+stop_time = 18.0
 step = 1e-3
 connections = [
     "road.zr -> plant.zr",
@@ -98,7 +99,7 @@ speed = 20.0
 sigma_zs_ddot = 0.05
 sigma_zu_ddot = 0.05
 sigma_susp_deflection = 2e-4
-smoother_lag = 0.5
+{estimator_start}
 
 [participants.pass]
 kind = "pass"
@@ -121,8 +122,8 @@ started = 1800000000.0
 }
 
 /// Runs `car`'s experiment to its end (the pass uploads in `terminate`).
-fn drive(car: &Car, map: &str, high_pass: f64, folder: &Path) {
-    let text = experiment(car, map, high_pass);
+fn drive(car: &Car, map: &str, high_pass: f64, estimator_start: &str, folder: &Path) {
+    let text = experiment(car, map, high_pass, estimator_start);
     let experiment = Experiment::parse(&text, &folder.join("upload.toml")).unwrap();
     let Assembled {
         mut system,
@@ -138,10 +139,11 @@ fn two_passes(
     map: &str,
     client: &mut dyn MapClient,
     high_pass: f64,
+    estimator_start: &str,
     folder: &Path,
 ) -> Vec<PassSummary> {
-    drive(&FIRST, map, high_pass, folder);
-    drive(&SECOND, map, high_pass, folder);
+    drive(&FIRST, map, high_pass, estimator_start, folder);
+    drive(&SECOND, map, high_pass, estimator_start, folder);
     let passes = client.passes("iso-c-2026").unwrap();
     for p in &passes {
         eprintln!(
@@ -175,7 +177,7 @@ fn two_cars_into_one_map_file_align_and_fuse() {
     let path = folder.path().join("map.sqlite");
     let map = path.to_str().unwrap();
     let mut client = roadmap::connect(map, &roadmap::store::Options::default()).unwrap();
-    let passes = two_passes(map, client.as_mut(), 20.0, folder.path());
+    let passes = two_passes(map, client.as_mut(), 20.0, "", folder.path());
     assert_aligned(&passes);
     // The profile holds both passes where they overlap.
     let profile = client.profile("iso-c-2026", Some((50.0, 150.0))).unwrap();
@@ -204,8 +206,8 @@ fn two_cars_into_one_map_file_align_and_fuse() {
         errors.absolute * 1e3,
         relief * 1e3,
     );
-    // The estimator's band error on class C at 20 m/s is 0.20 of the road's band relief
-    // (README, accuracy table); the map of two passes is no worse than that.
+    // The smoothed road's band error on class C at 20 m/s is 0.10 of the road's band relief
+    // (README, accuracy table); the map of two passes stays within twice that.
     assert!(
         errors.shape < 0.2 * relief,
         "shape {} m, relief {relief} m",
@@ -224,20 +226,29 @@ fn two_cars_through_the_server_align_and_fuse() {
     .unwrap();
     let url = server.url();
     let mut client = roadmap::connect(&url, &roadmap::store::Options::default()).unwrap();
-    let passes = two_passes(&url, client.as_mut(), 20.0, folder.path());
+    let passes = two_passes(&url, client.as_mut(), 20.0, "", folder.path());
     assert_aligned(&passes);
     server.stop().unwrap();
 }
 
-/// Why the high-pass: uploaded raw, the two cars' estimates correlate through their drifts
-/// (their biases differ in sign), not through the road, and the second pass is not fused.
+/// Why the high-pass: an estimator that does not estimate its accelerometers' biases
+/// (`sigma_bias_acc = 0`) drifts with them, and uploaded raw, the two cars' estimates
+/// correlate through their drifts (their biases differ in sign), not through the road: the
+/// second pass is not fused. (RoadEstimator.fmu's default estimates the biases, and its raw
+/// passes of 200 m align too; the high-pass keeps the map safe from any estimator's drift.)
 #[test]
-fn raw_estimates_of_two_cars_are_not_fused() {
+fn raw_estimates_that_drift_are_not_fused() {
     let folder = tempfile::tempdir().unwrap();
     let path = folder.path().join("raw.sqlite");
     let map = path.to_str().unwrap();
     let mut client = roadmap::connect(map, &roadmap::store::Options::default()).unwrap();
-    let passes = two_passes(map, client.as_mut(), 0.0, folder.path());
+    let passes = two_passes(
+        map,
+        client.as_mut(),
+        0.0,
+        "sigma_bias_acc = 0.0",
+        folder.path(),
+    );
     assert_eq!(passes[1].status, PassStatus::Weak);
     assert!(passes[1].confidence.unwrap() < 0.5);
 }
