@@ -14,20 +14,20 @@ use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Marks a live component, to refuse a pointer that is not one of ours (or was freed).
-const MAGIC: u64 = 0x5143_4152_464d_5532; // "QCARFMU2"
+pub(crate) const MAGIC: u64 = 0x5143_4152_464d_5532; // "QCARFMU2"
 const FREED: u64 = 0xdead_dead_dead_dead;
 /// More values than any model has: a length beyond this is a caller's mistake, not a request.
 const MAX_VALUES: usize = 1 << 24;
 
 /// What `fmi2Component` points to.
-struct Component<M: Model> {
-    magic: u64,
-    instance: Instance<M>,
+pub(crate) struct Component<M: Model> {
+    pub(crate) magic: u64,
+    pub(crate) instance: Instance<M>,
     /// FMU states handed out and not yet freed: only these may be set, serialized or freed.
-    states: Vec<*mut Core<M>>,
+    pub(crate) states: Vec<*mut Core<M>>,
     /// Strings returned by fmi2GetString, valid until the next call, as the standard says.
-    strings: Vec<CString>,
-    string_ptrs: Vec<*const c_char>,
+    pub(crate) strings: Vec<CString>,
+    pub(crate) string_ptrs: Vec<*const c_char>,
 }
 
 impl<M: Model> Drop for Component<M> {
@@ -44,7 +44,7 @@ impl<M: Model> Drop for Component<M> {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by [`instantiate`] for the same `M`.
-unsafe fn component<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Component<M>> {
+pub(crate) unsafe fn component<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Component<M>> {
     let component = c.cast::<Component<M>>();
     // SAFETY: per the caller's contract `c` is NULL or one of our live components.
     let component = unsafe { component.as_mut() }?;
@@ -78,7 +78,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 ///
 /// # Safety
 /// As [`component`].
-unsafe fn with_component<M: Model>(
+pub(crate) unsafe fn with_component<M: Model>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Component<M>) -> fmi2Status,
@@ -95,7 +95,7 @@ unsafe fn with_component<M: Model>(
             let message = format!(
                 "{}: {}: internal error: {}",
                 instance.name,
-                call.name(),
+                call.name_in(instance.api),
                 panic_text(payload.as_ref())
             );
             instance.log.status(fmi2Status::ERROR, &message);
@@ -108,7 +108,7 @@ unsafe fn with_component<M: Model>(
 ///
 /// # Safety
 /// As [`component`].
-unsafe fn with_instance<M: Model>(
+pub(crate) unsafe fn with_instance<M: Model>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult<()>,
@@ -121,7 +121,7 @@ unsafe fn with_instance<M: Model>(
 ///
 /// # Safety
 /// `ptr` must be NULL or point to `n` valid values.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -143,7 +143,11 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T
 ///
 /// # Safety
 /// `ptr` must be NULL or point to `n` writable values.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    what: &str,
+) -> CallResult<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -165,7 +169,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a 
 ///
 /// # Safety
 /// `ptr` must be NULL or a NUL-terminated string.
-unsafe fn string(ptr: fmi2String) -> Option<String> {
+pub(crate) unsafe fn string(ptr: fmi2String) -> Option<String> {
     if ptr.is_null() {
         return None;
     }

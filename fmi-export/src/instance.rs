@@ -9,7 +9,7 @@ use crate::logging::{Category, Log};
 use crate::model::{Model, ModelError, ModelResult};
 use crate::resource::resource_path;
 use crate::snapshot;
-use crate::state_machine::{Call, State};
+use crate::state_machine::{Api, Call, State};
 use crate::variables::{Access, BaseType, Causality, Kind, SetPhase, Variable};
 use fmi_abi::fmi2::fmi2Status;
 use serde::{Deserialize, Serialize};
@@ -193,6 +193,8 @@ pub struct Instance<M: Model> {
     pub resource_dir: Option<PathBuf>,
     pub log: Log,
     pub core: Core<M>,
+    /// The C API the instance is driven through (the names in its messages).
+    pub api: Api,
     index: Index<M>,
 }
 
@@ -226,6 +228,7 @@ impl<M: Model> Instance<M> {
                 resource_dir,
                 log,
                 core,
+                api: Api::Fmi2,
                 index: Index::new(M::VARIABLES),
             }),
             Err(failure) => Err((log, failure.message)),
@@ -241,12 +244,12 @@ impl<M: Model> Instance<M> {
         call: Call,
         body: impl FnOnce(&mut Self) -> CallResult<()>,
     ) -> fmi2Status {
-        self.log.call(call.name());
+        self.log.call(call.name_in(self.api));
         if !self.core.state.allows(call) {
             let message = format!(
                 "{}: {} is not allowed in state {}",
                 self.name,
-                call.name(),
+                call.name_in(self.api),
                 self.core.state.name()
             );
             self.log.status(fmi2Status::ERROR, &message);
@@ -261,7 +264,12 @@ impl<M: Model> Instance<M> {
     /// Logs a failure and applies its state change.
     #[cold]
     pub fn fail(&mut self, call: Call, failure: Failure) -> fmi2Status {
-        let message = format!("{}: {}: {}", self.name, call.name(), failure.message);
+        let message = format!(
+            "{}: {}: {}",
+            self.name,
+            call.name_in(self.api),
+            failure.message
+        );
         self.log.status(failure.status, &message);
         if failure.changes_state {
             self.core.state = match failure.status {

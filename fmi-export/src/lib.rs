@@ -5,6 +5,9 @@
 //! (of the types `fmi-abi` declares, checked at compile time), the state machine, value-reference checks, logging, FMU state get/set/serialize, `catch_unwind`
 //! around every call, and the modelDescription.xml generated from the same variable table.
 //! It knows nothing of suspensions.
+//!
+//! [`fmi3`] is the FMI 3.0 Co-Simulation ABI over the same model and instance:
+//! `fmi_export::export_fmu3!(MyModel);` in a cdylib of its own.
 
 pub use fmi_abi;
 pub use modeldesc;
@@ -16,6 +19,7 @@ pub use fmi_abi::fmi2 as abi;
 pub mod describe;
 pub mod error;
 pub mod exports;
+pub mod fmi3;
 pub mod guid;
 pub mod instance;
 pub mod logging;

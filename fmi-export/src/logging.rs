@@ -3,6 +3,7 @@
 use fmi_abi::fmi2::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status,
 };
+use fmi_abi::fmi3::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 use std::cell::{Cell, RefCell};
 use std::collections::VecDeque;
 use std::ffi::CString;
@@ -80,7 +81,7 @@ impl Category {
 /// nothing. Everything else is reported only while logging is on and its category is enabled.
 #[derive(Debug)]
 pub struct Log {
-    logger: Option<fmi2CallbackLogger>,
+    logger: Option<Logger>,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: Cell<u8>,
@@ -91,6 +92,14 @@ pub struct Log {
     emitted: Cell<u64>,
 }
 
+/// The importer's callback: FMI 2's (variadic, with the instance name) or FMI 3's (the message
+/// alone). Statuses have the same values in both versions.
+#[derive(Debug, Clone, Copy)]
+enum Logger {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
 // SAFETY: the environment pointer is opaque to us and only handed back to the importer's logger;
 // the standard lets an instance be driven from any one thread at a time.
 unsafe impl Send for Log {}
@@ -99,8 +108,28 @@ impl Log {
     /// Copies what it needs from the callbacks: the caller may free its struct afterwards.
     pub fn new(callbacks: &fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
         let log = Log {
-            logger: callbacks.logger,
+            logger: callbacks.logger.map(Logger::Fmi2),
             environment: callbacks.componentEnvironment,
+            instance_name: c_string(instance_name),
+            enabled: Cell::new(0),
+            kept: RefCell::default(),
+            emitted: Cell::new(0),
+        };
+        log.set_all(logging_on);
+        log
+    }
+
+    /// The log of an FMI 3 instance: `logMessage` and `instanceEnvironment` of
+    /// fmi3InstantiateCoSimulation.
+    pub fn new_fmi3(
+        logger: Option<fmi3LogMessageCallback>,
+        environment: fmi3InstanceEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let log = Log {
+            logger: logger.map(Logger::Fmi3),
+            environment,
             instance_name: c_string(instance_name),
             enabled: Cell::new(0),
             kept: RefCell::default(),
@@ -190,21 +219,39 @@ impl Log {
             return;
         };
         let category = c_string(category.name());
-        // The message travels as the format string itself, with every `%` doubled: importers
-        // that format it (printf-style) print it unchanged, and importers that cannot format a
-        // variadic call (fmpy and other ctypes-based tools show the format string) still see
-        // the message rather than a bare "%s".
-        let format = c_string(&message.replace('%', "%%"));
-        // SAFETY: the logger was given to us by the importer for this instance; the format has
-        // no conversion left (every `%` is doubled), so no variadic argument is read.
-        unsafe {
-            logger(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                format.as_ptr(),
-            );
+        match logger {
+            Logger::Fmi2(logger) => {
+                // The message travels as the format string itself, with every `%` doubled:
+                // importers that format it (printf-style) print it unchanged, and importers
+                // that cannot format a variadic call (fmpy and other ctypes-based tools show
+                // the format string) still see the message rather than a bare "%s".
+                let format = c_string(&message.replace('%', "%%"));
+                // SAFETY: the logger was given to us by the importer for this instance; the
+                // format has no conversion left (every `%` is doubled), so no variadic argument
+                // is read.
+                unsafe {
+                    logger(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        format.as_ptr(),
+                    );
+                }
+            }
+            Logger::Fmi3(logger) => {
+                let message = c_string(message);
+                // SAFETY: the logger and its environment were given to us by the importer for
+                // this instance; both strings are NUL-terminated and outlive the call.
+                unsafe {
+                    logger(
+                        self.environment,
+                        fmi3Status(status.0),
+                        category.as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
         }
     }
 }

@@ -39,7 +39,44 @@ pub enum Call {
     GetStatus,
 }
 
+/// Which C API an instance is driven through, for the function names in its messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Api {
+    #[default]
+    Fmi2,
+    Fmi3,
+}
+
 impl Call {
+    /// The C function name in `api`, for messages.
+    pub fn name_in(self, api: Api) -> &'static str {
+        match api {
+            Api::Fmi2 => self.name(),
+            Api::Fmi3 => self.fmi3_name(),
+        }
+    }
+
+    /// The FMI 3.0 function that makes this call (fmi3EnterInitializationMode also does what
+    /// fmi2SetupExperiment did).
+    pub fn fmi3_name(self) -> &'static str {
+        match self {
+            Call::SetDebugLogging => "fmi3SetDebugLogging",
+            Call::SetupExperiment | Call::EnterInitializationMode => "fmi3EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi3ExitInitializationMode",
+            Call::Terminate => "fmi3Terminate",
+            Call::Reset => "fmi3Reset",
+            Call::Get => "fmi3Get*",
+            Call::Set => "fmi3Set*",
+            Call::FmuState => "fmi3*FMUState",
+            Call::GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi3SetRealInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi3GetOutputDerivatives",
+            Call::DoStep => "fmi3DoStep",
+            Call::CancelStep => "fmi3CancelStep",
+            Call::GetStatus => "fmi3Get*Status",
+        }
+    }
+
     /// The C function name, for messages.
     pub fn name(self) -> &'static str {
         match self {

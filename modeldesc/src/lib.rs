@@ -78,3 +78,6 @@ pub use types::variable::{
 pub use validate::problem::{Problem, Rule, Severity};
 pub use validate::validate;
 pub use write::{WriteError, write};
+/// The indenting emitter the writer uses, for documents of other shapes (fmi-export writes FMI
+/// 3.0 descriptions with it).
+pub use xml::emit::{Emitter, Tag};

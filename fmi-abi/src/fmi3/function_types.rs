@@ -5,9 +5,9 @@
 //! out of range must not become an invalid Rust enum. FMI 3's logger takes a plain message (no
 //! format string), so, unlike FMI 2's, it can be written in Rust.
 
-#![allow(non_camel_case_types, non_snake_case)]
+#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
-use std::ffi::{c_char, c_int};
+use std::ffi::{CStr, c_char, c_int};
 use std::fmt;
 
 use super::platform_types::*;
@@ -55,6 +55,9 @@ pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
     earlyReturnRequested: *mut fmi3Boolean,
     earlyReturnTime: *mut fmi3Float64,
 );
+
+/// What fmi3GetVersion returns.
+pub const fmi3Version: &CStr = c"3.0";
 
 pub type fmi3GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
 pub type fmi3SetDebugLoggingTYPE = unsafe extern "C" fn(

@@ -9,13 +9,13 @@ use crate::error::write::WriteError;
 use crate::lexical::Lexical;
 
 /// A start tag being assembled.
-pub(crate) struct Tag {
+pub struct Tag {
     name: &'static str,
     attributes: Vec<(&'static str, String)>,
 }
 
 impl Tag {
-    pub(crate) fn new(name: &'static str) -> Self {
+    pub fn new(name: &'static str) -> Self {
         Self {
             name,
             attributes: Vec::new(),
@@ -23,13 +23,13 @@ impl Tag {
     }
 
     /// An attribute that is always written.
-    pub(crate) fn attr(mut self, key: &'static str, value: &impl Lexical) -> Self {
+    pub fn attr(mut self, key: &'static str, value: &impl Lexical) -> Self {
         self.attributes.push((key, value.to_xml()));
         self
     }
 
     /// An attribute written only when present.
-    pub(crate) fn opt<T: Lexical>(self, key: &'static str, value: Option<&T>) -> Self {
+    pub fn opt<T: Lexical>(self, key: &'static str, value: Option<&T>) -> Self {
         match value {
             Some(value) => self.attr(key, value),
             None => self,
@@ -38,12 +38,7 @@ impl Tag {
 
     /// A value written only when it differs from the standard's default, so that defaults stay
     /// implicit and a read-then-write gives back the same text.
-    pub(crate) fn unless<T: Lexical + PartialEq>(
-        self,
-        key: &'static str,
-        value: &T,
-        default: &T,
-    ) -> Self {
+    pub fn unless<T: Lexical + PartialEq>(self, key: &'static str, value: &T, default: &T) -> Self {
         if value == default {
             self
         } else {
@@ -53,14 +48,14 @@ impl Tag {
 }
 
 /// The document being written.
-pub(crate) struct Emitter {
+pub struct Emitter {
     out: String,
     depth: usize,
     fault: Option<WriteError>,
 }
 
 impl Emitter {
-    pub(crate) fn new() -> Self {
+    pub fn new() -> Self {
         Self {
             out: "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n".to_owned(),
             depth: 0,
@@ -69,13 +64,13 @@ impl Emitter {
     }
 
     /// `<name ...>` followed by children; close with [`Emitter::close`].
-    pub(crate) fn open(&mut self, tag: Tag) {
+    pub fn open(&mut self, tag: Tag) {
         self.start_tag(&tag, ">");
         self.out.push('\n');
         self.depth += 1;
     }
 
-    pub(crate) fn close(&mut self, name: &str) {
+    pub fn close(&mut self, name: &str) {
         self.depth = self.depth.saturating_sub(1);
         self.indent();
         self.out.push_str("</");
@@ -84,14 +79,14 @@ impl Emitter {
     }
 
     /// `<name .../>`.
-    pub(crate) fn empty(&mut self, tag: Tag) {
+    pub fn empty(&mut self, tag: Tag) {
         self.start_tag(&tag, "/>");
         self.out.push('\n');
     }
 
     /// An element whose content is raw XML, written verbatim on the same line as its tags so
     /// that reading it back gives exactly the same content.
-    pub(crate) fn verbatim(&mut self, tag: Tag, content: &str, owner: &str) {
+    pub fn verbatim(&mut self, tag: Tag, content: &str, owner: &str) {
         if content.is_empty() {
             return self.empty(tag);
         }
@@ -110,7 +105,7 @@ impl Emitter {
 
     /// A list element with its items, or nothing at all when there are no items (the XSD
     /// forbids empty lists such as `<Outputs/>`).
-    pub(crate) fn list<T>(&mut self, name: &'static str, items: &[T], item: fn(&mut Emitter, &T)) {
+    pub fn list<T>(&mut self, name: &'static str, items: &[T], item: fn(&mut Emitter, &T)) {
         if items.is_empty() {
             return;
         }
@@ -121,7 +116,7 @@ impl Emitter {
         self.close(name);
     }
 
-    pub(crate) fn finish(self) -> Result<String, WriteError> {
+    pub fn finish(self) -> Result<String, WriteError> {
         match self.fault {
             Some(fault) => Err(fault),
             None => Ok(self.out),

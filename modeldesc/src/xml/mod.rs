@@ -3,4 +3,4 @@
 
 pub(crate) mod access;
 pub(crate) mod dom;
-pub(crate) mod emit;
+pub mod emit;
