@@ -8,7 +8,9 @@ pub mod documentation;
 pub mod package;
 pub mod platform;
 pub mod toolchain;
+pub mod version;
 pub mod workspace;
 
 pub use package::{FmuSpec, Options, build_fmus, fmus, target_dir, workspace_root};
 pub use platform::Platform;
+pub use version::FmiVersion;

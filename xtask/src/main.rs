@@ -1,11 +1,11 @@
-//! `cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR] [--extra-binary [FMU:]PLATFORM=PATH ...]`
+//! `cargo xtask fmu [--fmi LIST] [--platform LIST] [--debug] [--out-dir DIR] [--extra-binary [FMU:]PLATFORM=PATH ...]`
 
 use anyhow::{Context, Result, bail};
 use std::path::PathBuf;
 use xtask::{Options, build_fmus, platform, workspace_root};
 
 const USAGE: &str = "\
-usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
+usage: cargo xtask fmu [--fmi LIST] [--platform LIST] [--debug] [--out-dir DIR]
                        [--extra-binary [FMU:]PLATFORM=PATH ...]
 
        cargo xtask cross-check --out DIR [--platform LIST]
@@ -13,7 +13,10 @@ usage: cargo xtask fmu [--platform LIST] [--debug] [--out-dir DIR]
        cargo xtask bench [--quick] [--repeats N] [--no-python] [--markdown FILE] [--only PART,...]
 
 Builds the FMU libraries and writes target/fmu/QuarterCar.fmu, target/fmu/SuspensionController.fmu
-and target/fmu/RoadEstimator.fmu, each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64).
+and target/fmu/RoadEstimator.fmu, each with binaries/linux64 (glibc 2.17 floor), binaries/win64 and binaries/darwin64 (x86_64 + arm64),
+and their FMI 3.0 versions QuarterCar-fmi3.fmu, SuspensionController-fmi3.fmu and RoadEstimator-fmi3.fmu
+with binaries/x86_64-linux, x86_64-windows, x86_64-darwin and aarch64-darwin.
+  --fmi LIST                  write only these FMI versions: 2, 3 or 2,3 (default: both)
   --platform LIST             build only these platforms, e.g. linux64 or linux64,win64 (default: all)
   --debug                     package debug builds instead of release builds
   --out-dir DIR               write the .fmu files to DIR (default: target/fmu)
@@ -21,7 +24,8 @@ and target/fmu/RoadEstimator.fmu, each with binaries/linux64 (glibc 2.17 floor),
                               add a binary built elsewhere, e.g. win64=build/QuarterCar.dll or
                               SuspensionController:darwin64=out/SuspensionController.dylib
                               (FMU defaults to the file's stem); it replaces a built binary of
-                              the same platform
+                              the same platform; an FMI 3.0 platform tuple (QuarterCar:aarch64-linux=...)
+                              puts it into the -fmi3.fmu
 
 cross-check writes DIR/fmus/2.0/cs/<platform>/qcar/<version>/<Model>/ for the FMI cross-check:
 the packaged FMU, its inputs, the reference computed by qcar simulate, the options, a ReadMe and
@@ -45,6 +49,10 @@ fn main() -> Result<()> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--debug" => options.release = false,
+            "--fmi" => {
+                options.fmi =
+                    xtask::version::parse_list(&args.next().context("--fmi needs 2, 3 or 2,3")?)?
+            }
             "--platform" => {
                 options.platforms =
                     platform::parse_list(&args.next().context("--platform needs a list")?)?
@@ -94,6 +102,7 @@ fn cross_check(mut args: impl Iterator<Item = String>) -> Result<()> {
     let fmus = build_fmus(&Options {
         out_dir: Some(xtask::target_dir().join("cross-check-fmus")),
         platforms: platforms.clone(),
+        fmi: vec![xtask::FmiVersion::Fmi2],
         ..Options::default()
     })?;
     let find = |stem: &str| {

@@ -67,6 +67,38 @@ impl Platform {
         }
     }
 
+    /// The FMI 3.0 platform tuple folders of this platform, each with the library that goes in
+    /// it: FMI 3 names architectures, so the Mac slices get a folder each (`x86_64-darwin`,
+    /// `aarch64-darwin`) instead of darwin64's universal binary.
+    pub fn fmi3_libraries(
+        self,
+        target_dir: &Path,
+        profile: &str,
+        library: &str,
+    ) -> Vec<(&'static str, PathBuf)> {
+        match self {
+            Platform::Linux64 => vec![(
+                "x86_64-linux",
+                self.built_library(target_dir, profile, library),
+            )],
+            Platform::Win64 => vec![(
+                "x86_64-windows",
+                self.built_library(target_dir, profile, library),
+            )],
+            Platform::Darwin64 => crate::darwin::SLICES
+                .iter()
+                .zip(["x86_64-darwin", "aarch64-darwin"])
+                .map(|(slice, folder)| {
+                    let thin = target_dir
+                        .join(slice)
+                        .join(profile)
+                        .join(format!("lib{library}.dylib"));
+                    (folder, thin)
+                })
+                .collect(),
+        }
+    }
+
     /// The library Cargo writes for the crate `library` (`lib` prefix except on Windows).
     pub fn built_library(self, target_dir: &Path, profile: &str, library: &str) -> PathBuf {
         let file = match self {
@@ -88,6 +120,16 @@ pub fn extension(folder: &str) -> Option<&'static str> {
         "linux64" | "linux32" => Some("so"),
         "win64" | "win32" => Some("dll"),
         "darwin64" => Some("dylib"),
+        _ => fmi3_extension(folder),
+    }
+}
+
+/// The shared-library extension of an FMI 3.0 platform tuple folder (`x86_64-linux`, ...).
+pub fn fmi3_extension(folder: &str) -> Option<&'static str> {
+    match folder {
+        "x86_64-linux" | "aarch64-linux" | "x86-linux" => Some("so"),
+        "x86_64-windows" | "aarch64-windows" | "x86-windows" => Some("dll"),
+        "x86_64-darwin" | "aarch64-darwin" => Some("dylib"),
         _ => None,
     }
 }

@@ -32,6 +32,7 @@ pub fn build(fmu_dir: &Path) -> Result<Binaries> {
     let fmus = build_fmus(&Options {
         out_dir: Some(fmu_dir.to_path_buf()),
         platforms: vec![Platform::Linux64],
+        fmi: vec![crate::version::FmiVersion::Fmi2],
         ..Options::default()
     })?;
     let fmu = |stem: &str| {
