@@ -12,6 +12,10 @@ pub struct Fmus {
     pub plant: Option<PathBuf>,
     pub controller: PathBuf,
     pub estimator: PathBuf,
+    /// The FMI 3.0 versions of the same models (`QuarterCar-fmi3.fmu`, ...).
+    pub plant3: PathBuf,
+    pub controller3: PathBuf,
+    pub estimator3: PathBuf,
 }
 
 /// Builds (release) and packages every FMU once per test process, into a folder of this process,
@@ -45,6 +49,11 @@ fn package() -> Result<Fmus> {
         controller: find("SuspensionController")
             .context("SuspensionController.fmu was not packaged")?,
         estimator: find("RoadEstimator").context("RoadEstimator.fmu was not packaged")?,
+        plant3: find("QuarterCar-fmi3").context("QuarterCar-fmi3.fmu was not packaged")?,
+        controller3: find("SuspensionController-fmi3")
+            .context("SuspensionController-fmi3.fmu was not packaged")?,
+        estimator3: find("RoadEstimator-fmi3")
+            .context("RoadEstimator-fmi3.fmu was not packaged")?,
     })
 }
 

@@ -121,3 +121,83 @@ fn an_extra_binary_replaces_the_built_one_of_its_platform() {
         b"built elsewhere"
     );
 }
+
+#[test]
+fn an_extra_binary_in_a_platform_tuple_folder_goes_into_the_fmi3_archive_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let so = dir.path().join("q.so");
+    std::fs::write(&so, b"built elsewhere for arm").unwrap();
+    let options = xtask::Options {
+        out_dir: Some(dir.path().join("fmu")),
+        platforms: vec![xtask::Platform::Linux64],
+        extra_binaries: vec![
+            format!("QuarterCar:aarch64-linux={}", so.display())
+                .parse()
+                .unwrap(),
+        ],
+        ..xtask::Options::default()
+    };
+    let written = xtask::build_fmus(&options).unwrap();
+    let names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "QuarterCar.fmu",
+            "SuspensionController.fmu",
+            "RoadEstimator.fmu",
+            "QuarterCar-fmi3.fmu",
+            "SuspensionController-fmi3.fmu",
+            "RoadEstimator-fmi3.fmu"
+        ]
+    );
+    let fmi3 = &written[3];
+    assert_eq!(
+        read_entry(fmi3, "binaries/aarch64-linux/QuarterCar.so"),
+        b"built elsewhere for arm"
+    );
+    let binaries: Vec<String> = entries(fmi3)
+        .into_iter()
+        .filter(|n| n.starts_with("binaries/"))
+        .collect();
+    assert_eq!(
+        binaries,
+        [
+            "binaries/aarch64-linux/QuarterCar.so",
+            "binaries/x86_64-linux/QuarterCar.so"
+        ]
+    );
+    assert!(!entries(&written[0]).iter().any(|n| n.contains("aarch64")));
+}
+
+#[test]
+fn fmi_3_alone_writes_the_three_fmi3_archives() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = xtask::Options {
+        out_dir: Some(dir.path().join("fmu")),
+        platforms: vec![xtask::Platform::Linux64],
+        fmi: vec![xtask::FmiVersion::Fmi3],
+        ..xtask::Options::default()
+    };
+    let written = xtask::build_fmus(&options).unwrap();
+    let names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "QuarterCar-fmi3.fmu",
+            "SuspensionController-fmi3.fmu",
+            "RoadEstimator-fmi3.fmu"
+        ]
+    );
+    let xml = String::from_utf8(read_entry(&written[1], "modelDescription.xml")).unwrap();
+    assert!(xml.contains("fmiVersion=\"3.0\""), "{xml}");
+    assert!(
+        xml.contains("<CoSimulation modelIdentifier=\"SuspensionController\""),
+        "{xml}"
+    );
+}

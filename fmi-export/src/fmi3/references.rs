@@ -20,14 +20,6 @@ pub fn of_position(position: usize) -> u32 {
     u32::try_from(position + 1).unwrap_or(u32::MAX)
 }
 
-/// The FMI 3 value reference of `variable` (one of `M::VARIABLES`).
-pub fn of<M: Model>(variable: &Variable<M>) -> Option<u32> {
-    M::VARIABLES
-        .iter()
-        .position(|v| std::ptr::eq(v, variable))
-        .map(of_position)
-}
-
 /// The variable behind an FMI 3 value reference, or `None` for one the FMU does not have.
 pub fn target<M: Model>(vr: u32) -> Option<Target<M>> {
     if vr == TIME {

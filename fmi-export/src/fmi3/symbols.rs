@@ -209,7 +209,7 @@ macro_rules! export_fmu3 {
                 unsafe { e::set_string::<M>(c, vr, n, v, nv) }
             }
 
-                        $crate::__fmi3_no_variables!(fmi3GetFloat32, fmi3SetFloat32, fmi3Float32, "Float32");
+            $crate::__fmi3_no_variables!(fmi3GetFloat32, fmi3SetFloat32, fmi3Float32, "Float32");
             $crate::__fmi3_no_variables!(fmi3GetInt8, fmi3SetInt8, fmi3Int8, "Int8");
             $crate::__fmi3_no_variables!(fmi3GetUInt8, fmi3SetUInt8, fmi3UInt8, "UInt8");
             $crate::__fmi3_no_variables!(fmi3GetInt16, fmi3SetInt16, fmi3Int16, "Int16");
@@ -357,7 +357,7 @@ macro_rules! export_fmu3 {
                 }
             }
 
-                        $crate::__fmi3_clock_function!(fmi3GetIntervalDecimal(vr: Vr, n: usize, intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier));
+            $crate::__fmi3_clock_function!(fmi3GetIntervalDecimal(vr: Vr, n: usize, intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier));
             $crate::__fmi3_clock_function!(fmi3GetIntervalFraction(vr: Vr, n: usize, counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64, qualifiers: *mut fmi3IntervalQualifier));
             $crate::__fmi3_clock_function!(fmi3GetShiftDecimal(vr: Vr, n: usize, shifts: *mut fmi3Float64));
             $crate::__fmi3_clock_function!(fmi3GetShiftFraction(vr: Vr, n: usize, counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64));
@@ -385,7 +385,7 @@ macro_rules! export_fmu3 {
                 unsafe { e::not_applicable::<M>(c, "fmi3UpdateDiscreteStates", NO_EVENT_MODE) }
             }
 
-                        $crate::__fmi3_model_exchange!(fmi3EnterContinuousTimeMode());
+            $crate::__fmi3_model_exchange!(fmi3EnterContinuousTimeMode());
             $crate::__fmi3_model_exchange!(fmi3CompletedIntegratorStep(no_prior: fmi3Boolean, enter_event_mode: *mut fmi3Boolean, terminate: *mut fmi3Boolean));
             $crate::__fmi3_model_exchange!(fmi3SetTime(time: fmi3Float64));
             $crate::__fmi3_model_exchange!(fmi3SetContinuousStates(states: *const fmi3Float64, n: usize));
@@ -515,11 +515,13 @@ macro_rules! export_fmu3 {
     };
 }
 
-/// The getters and setters of the types the model has no variables of. (a helper of `export_fmu3!`).
+/// The getters and setters of the types the model has no variables of: a helper of `export_fmu3!`, expanded inside its module (it names `M`,
+/// `e`, `Call`, `Vr` and the messages there).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_no_variables {
     ($get:ident, $set:ident, $t:ty, $name:literal) => {
+        // SAFETY: as in `export_fmu3!`: the arguments are forwarded unchanged.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $get(
             c: fmi3Instance,
@@ -543,11 +545,13 @@ macro_rules! __fmi3_no_variables {
     };
 }
 
-/// The clock interval and shift functions. (a helper of `export_fmu3!`).
+/// The clock interval and shift functions: a helper of `export_fmu3!`, expanded inside its module (it names `M`,
+/// `e`, `Call`, `Vr` and the messages there).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_clock_function {
     ($name:ident ( $($arg:ident : $t:ty),* )) => {
+        // SAFETY: as in `export_fmu3!`: nothing but the instance is used, and it is checked.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi3Instance, $($arg: $t),*) -> fmi3Status {
             let _ = ($($arg,)*);
@@ -556,11 +560,13 @@ macro_rules! __fmi3_clock_function {
     };
 }
 
-/// The Model Exchange functions. (a helper of `export_fmu3!`).
+/// The Model Exchange functions: a helper of `export_fmu3!`, expanded inside its module (it names `M`,
+/// `e`, `Call`, `Vr` and the messages there).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_model_exchange {
     ($name:ident ( $($arg:ident : $t:ty),* )) => {
+        // SAFETY: as in `export_fmu3!`: nothing but the instance is used, and it is checked.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi3Instance, $($arg: $t),*) -> fmi3Status {
             let _ = ($($arg,)*);
