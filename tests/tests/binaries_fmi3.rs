@@ -2,9 +2,8 @@
 //! platform tuple folder (x86_64-linux, x86_64-windows, x86_64-darwin, aarch64-darwin), each
 //! exporting exactly the functions of fmi3Functions.h, which FMI 3.0.1 asks every binary for,
 //! and nothing else. The expected list is read from an independent binary: the Modelica
-//! Association's Feedthrough Reference FMU, which implements every interface type. The system
-//! libraries and floors are those of the FMI 2.0 binaries (`binaries.rs`), the same toolchain
-//! building both.
+//! Association's Feedthrough Reference FMU, which implements every interface type. The glibc
+//! and macOS floors are checked as for the FMI 2.0 binaries (`binaries.rs`).
 
 mod binary_tables;
 
@@ -64,6 +63,36 @@ fn assert_exports_fmi3_only(what: &str, tables: &Tables, expected: &BTreeSet<Str
     );
 }
 
+/// The floors of `binaries.rs` (the README's): glibc 2.17, macOS 10.12 (Intel) and 11.0 (Apple
+/// silicon).
+fn assert_within_floor(what: &str, tables: &Tables) {
+    match tables.format {
+        BinaryFormat::Elf => {
+            let newest = tables
+                .newest_glibc
+                .expect("binds to no GLIBC_ version at all");
+            assert!(
+                newest <= (2, 17),
+                "{what} needs GLIBC_{}.{}",
+                newest.0,
+                newest.1
+            );
+        }
+        BinaryFormat::MachO => {
+            let floor = match tables.architecture {
+                Architecture::Aarch64 => (11, 0),
+                _ => (10, 12),
+            };
+            let minimum = tables.macos_minimum.expect("no deployment target");
+            assert!(
+                minimum <= floor,
+                "{what} needs macOS {minimum:?}, later than {floor:?}"
+            );
+        }
+        _ => {}
+    }
+}
+
 /// (folder, extension, format, architecture) of every binary an FMI 3 archive of ours holds.
 const FOLDERS: [(&str, &str, BinaryFormat, Architecture); 4] = [
     (
@@ -117,6 +146,7 @@ fn every_platform_tuple_folder_holds_one_thin_binary_exporting_exactly_fmi3() {
                 "{what}"
             );
             assert_exports_fmi3_only(&what, tables, &expected);
+            assert_within_floor(&what, tables);
             println!(
                 "{what}: {} exports, needs {:?}",
                 tables.exports.len(),

@@ -54,6 +54,12 @@ pub struct Emitter {
     fault: Option<WriteError>,
 }
 
+impl Default for Emitter {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Emitter {
     pub fn new() -> Self {
         Self {
