@@ -216,3 +216,71 @@ fn the_road_estimation_experiment_with_the_fmi3_fmus_writes_the_fmi2_csv_byte_fo
     assert!(fmi2 == fmi3, "the FMI 3 run differs from the FMI 2 run");
     println!("{} bytes equal", fmi2.len());
 }
+
+/// fmpy's FMU3Slave drives the FMI 3 plant through the call sequence of `fmpy_plant.rs`
+/// (`call_sequence.py` with FMU2Slave on the FMI 2 plant, same inputs): the plain run equals the
+/// FMI 2 one bit for bit; the runs resumed from fmi3GetFMUState/fmi3SetFMUState, from a
+/// serialized state in a second instance, and after fmi3Reset equal the plain run; fmi3DoStep
+/// never reports an event, termination or early return and always reaches the step's end; and
+/// the directional derivatives are the physics' partials at rest in contact (physics.md):
+/// d zs''/dF = 1/ms, d zu''/dF = -1/mu, d zu''/dzr = kt/mu, d Ft/dzr = kt.
+#[test]
+fn fmpy_drives_the_fmi3_plant_through_the_whole_call_sequence_as_the_fmi2_one() {
+    let fmus = fmus();
+    let fmi2 = fmus.plant.as_deref().unwrap().to_str().unwrap();
+    let fmi3 = fmus.plant3.to_str().unwrap();
+    let settings = [
+        "3000",
+        "0.001",
+        "tire_liftoff=true",
+        "spring_lift=true",
+        "@1000:zr=0.1",
+        "@2000:zr=0",
+        "@1500:F=800",
+    ];
+    let watch = [
+        "--watch",
+        "zs",
+        "zu",
+        "zs_ddot",
+        "tire_force",
+        "airborne_time",
+    ];
+    let mut args2 = vec![fmi2];
+    args2.extend_from_slice(&settings);
+    args2.extend_from_slice(&watch);
+    let reference = python_json("call_sequence.py", &args2).unwrap();
+    let mut args3 = vec![fmi3];
+    args3.extend_from_slice(&settings);
+    args3.extend_from_slice(&["--jacobian", "zs_ddot,zu_ddot,tire_force", "zr,F"]);
+    args3.extend_from_slice(&watch);
+    let out = python_json("fmi3_call_sequence.py", &args3).unwrap();
+    assert_eq!(out["plain"].as_array().unwrap().len(), 3000);
+    assert!(
+        out["plain"] == reference["plain"],
+        "the FMI 3 run differs from the FMI 2 run"
+    );
+    for key in ["resumed", "restored", "deserialized", "after_reset"] {
+        assert!(out[key] == out["plain"], "{key} differs from the plain run");
+    }
+    let airborne = out["plain"][2999][4].as_f64().unwrap();
+    assert!(airborne > 0.0, "the wheel left the road at the down step");
+    assert_eq!(out["do_step"]["flags"], false);
+    assert_eq!(out["do_step"]["last_time_is_step_end"], true);
+    assert_eq!(out["version"], "3.0");
+    let p = fmu_plant::model::Params::default();
+    let j = &out["jacobian"];
+    let close = |key: &str, want: f64| {
+        let got = j[key].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{key}: {got} vs {want}"
+        );
+    };
+    close("dzs_ddot/dF", 1.0 / p.vehicle.ms);
+    close("dzu_ddot/dF", -1.0 / p.vehicle.mu);
+    close("dzu_ddot/dzr", p.vehicle.kt / p.vehicle.mu);
+    close("dzs_ddot/dzr", 0.0);
+    close("dtire_force/dzr", p.vehicle.kt);
+    close("dtire_force/dF", 0.0);
+}
