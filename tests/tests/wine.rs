@@ -2,6 +2,7 @@
 //! `experiments/skyhook_step.toml` with the win64 DLLs of both FMUs, and its CSV agrees with the
 //! Linux run of the same experiment to 1e-12 relative. The two C libraries' `exp` and `sin`
 //! (msvcrt's and glibc's) may differ in the last bit, so the runs need not be bit-identical.
+//! With the FMI 3.0 DLLs it writes the bytes the FMI 2.0 DLLs give.
 
 use cross_tool_tests::{fmus, qcar, qcar_windows, read_csv, run, system_tool};
 use std::path::{Path, PathBuf};
@@ -12,13 +13,22 @@ const TOLERANCE: f64 = 1e-12;
 
 /// `experiments/skyhook_step.toml` with the FMUs and the result file in `dir`.
 fn experiment(dir: &Path, result: &str) -> PathBuf {
+    experiment_with(dir, result, "")
+}
+
+/// As [`experiment`], with the FMUs whose file names end in `suffix` (`-fmi3`: the FMI 3.0
+/// ones).
+fn experiment_with(dir: &Path, result: &str, suffix: &str) -> PathBuf {
     let original = xtask::workspace_root().join("experiments/skyhook_step.toml");
     let mut text = std::fs::read_to_string(original).unwrap();
     for (from, to) in [
-        ("\"../target/fmu/QuarterCar.fmu\"", "\"QuarterCar.fmu\""),
+        (
+            "\"../target/fmu/QuarterCar.fmu\"",
+            &format!("\"QuarterCar{suffix}.fmu\""),
+        ),
         (
             "\"../target/fmu/SuspensionController.fmu\"",
-            "\"SuspensionController.fmu\"",
+            &format!("\"SuspensionController{suffix}.fmu\""),
         ),
         (
             "\"../target/results/skyhook_step.csv\"",
@@ -111,6 +121,38 @@ fn qcar_exe_under_wine_reproduces_the_linux_run_of_skyhook_step() {
         worst.0,
         worst.1
     );
+}
+
+/// The FMI 3.0 DLLs (`binaries/x86_64-windows/`) run too: `qcar.exe` under wine, through its FMI 3
+/// importer, writes for `skyhook_step.toml` with the -fmi3 FMUs the bytes it writes with the
+/// FMI 2.0 ones (same machine, same C library: no last-bit excuse).
+#[test]
+fn qcar_exe_under_wine_runs_the_fmi3_dlls_as_the_fmi2_ones_byte_for_byte() {
+    let fmus = fmus();
+    let dir = tempfile::tempdir().unwrap();
+    for fmu in [
+        fmus.plant.as_ref().unwrap(),
+        &fmus.controller,
+        &fmus.plant3,
+        &fmus.controller3,
+    ] {
+        std::fs::copy(fmu, dir.path().join(fmu.file_name().unwrap())).unwrap();
+    }
+    let exe = dir.path().join("qcar.exe");
+    std::fs::copy(qcar_windows(), &exe).unwrap();
+    prng_shim_beside(&exe);
+    experiment_with(dir.path(), "fmi2.csv", "");
+    experiment_with(dir.path(), "fmi3.csv", "-fmi3");
+    wine(dir.path(), &exe, &[Path::new("fmi2.csv.toml")]);
+    wine(dir.path(), &exe, &[Path::new("fmi3.csv.toml")]);
+    let fmi2 = std::fs::read(dir.path().join("fmi2.csv")).unwrap();
+    let fmi3 = std::fs::read(dir.path().join("fmi3.csv")).unwrap();
+    assert!(fmi2.len() > 1_000_000, "{} bytes", fmi2.len());
+    assert!(
+        fmi2 == fmi3,
+        "the FMI 3 DLLs' run differs from the FMI 2 DLLs' run"
+    );
+    println!("wine: {} bytes equal", fmi2.len());
 }
 
 /// |a - b| / max(|a|, |b|), 0 for two equal values (also two zeros).
