@@ -244,6 +244,9 @@ fn fmus() -> &'static (PathBuf, PathBuf) {
         let options = xtask::Options {
             release: false,
             out_dir: Some(out_dir),
+            // The FMI 2.0 archives are all these tests run; the FMI 3.0 ones would only cost
+            // build time.
+            fmi: vec![xtask::FmiVersion::Fmi2],
             ..xtask::Options::default()
         };
         let paths = xtask::build_fmus(&options).expect("packaging the FMUs");

@@ -14,6 +14,9 @@ pub fn fmus() -> &'static Fmus {
             .join(format!("thesis-fmus-{}", std::process::id()));
         let options = xtask::Options {
             out_dir: Some(out_dir),
+            // The FMI 2.0 archives are all these tests run; the FMI 3.0 ones would only cost
+            // build time.
+            fmi: vec![xtask::FmiVersion::Fmi2],
             ..xtask::Options::default()
         };
         let paths = xtask::build_fmus(&options).expect("packaging the FMUs");
