@@ -6,20 +6,12 @@
 
 #![allow(clippy::unwrap_used)]
 
-use engine::sensors::standard_normal;
-use fmu_estimator::model::{
-    Estimator, EstimatorParams, Matrix, Measurement, N, Vector, discrete::Discrete,
-};
-use nalgebra::SymmetricEigen;
+mod support;
+
+use fmu_estimator::model::{Estimator, EstimatorParams, Matrix, N};
+use support::model_truth::ModelTruth;
 
 const H: f64 = 1e-3;
-
-/// A square root of a symmetric positive semi-definite matrix (eigenvalues clamped at 0).
-fn sqrt_psd(m: &Matrix) -> Matrix {
-    let e = SymmetricEigen::new(*m);
-    let d = e.eigenvalues.map(|v| v.max(0.0).sqrt());
-    e.eigenvectors * Matrix::from_diagonal(&d) * e.eigenvectors.transpose()
-}
 
 /// Wilson-Hilferty: the p-quantile of chi-square with `dof` degrees of freedom, z its normal
 /// quantile.
@@ -37,24 +29,7 @@ struct Run {
 
 fn run(params: EstimatorParams, seed: u64, steps: usize, check_every: usize) -> Run {
     let mut estimator = Estimator::new(params, 0.0).unwrap();
-    let d: Discrete = estimator.discrete(H).clone();
-    let q_sqrt = sqrt_psd(&d.qd);
-    let c = estimator.model().c;
-    let sigmas = [
-        params.noise.sigma_zs_ddot,
-        params.noise.sigma_zu_ddot,
-        params.noise.sigma_susp_deflection,
-    ];
-    let mut draw = {
-        let mut k = 0u64;
-        move || {
-            k += 1;
-            standard_normal(seed, 0, k)
-        }
-    };
-    // The truth starts where the filter believes it does: at rest, biases drawn from P0.
-    let p0_sqrt = sqrt_psd(&Estimator::initial_covariance(&params));
-    let mut x = p0_sqrt * Vector::from_fn(|_, _| draw());
+    let mut truth = ModelTruth::new(&params, H, seed);
     let mut truth_road = Vec::with_capacity(steps);
     let mut out = Run {
         nees: Vec::new(),
@@ -62,15 +37,8 @@ fn run(params: EstimatorParams, seed: u64, steps: usize, check_every: usize) -> 
         nis: Vec::new(),
     };
     for n in 0..steps {
-        let y = c * x;
-        estimator
-            .set_measurement(Measurement {
-                zs_ddot: y[0] + sigmas[0] * draw(),
-                zu_ddot: y[1] + sigmas[1] * draw(),
-                susp_deflection: y[2] + sigmas[2] * draw(),
-                force: 0.0,
-            })
-            .unwrap();
+        estimator.set_measurement(truth.measure()).unwrap();
+        let x = truth.x;
         truth_road.push(x[4]);
         let estimate = estimator.estimate().unwrap();
         if n % check_every == 0 && n > 0 {
@@ -87,8 +55,7 @@ fn run(params: EstimatorParams, seed: u64, steps: usize, check_every: usize) -> 
             out.nis.push(estimate.nis);
         }
         estimator.step(H).unwrap();
-        let w = q_sqrt * Vector::from_fn(|_, _| draw());
-        x = d.ad * x + w;
+        truth.advance();
     }
     out
 }

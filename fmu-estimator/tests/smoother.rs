@@ -12,21 +12,13 @@
 
 mod support;
 
-use engine::sensors::standard_normal;
 use fmu_estimator::model::N;
-use fmu_estimator::model::{
-    Estimator, EstimatorParams, Matrix, Measurement, Vector, discrete::Discrete, state::ZR,
-};
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use fmu_estimator::model::{Estimator, EstimatorParams, discrete::Discrete, state::ZR};
+use nalgebra::{DMatrix, DVector};
 use support::band::{band_pass, rms};
+use support::model_truth::ModelTruth;
 
 const H: f64 = 1e-3;
-
-fn sqrt_psd(m: &Matrix) -> Matrix {
-    let e = SymmetricEigen::new(*m);
-    let d = e.eigenvalues.map(|v| v.max(0.0).sqrt());
-    e.eigenvectors * Matrix::from_diagonal(&d) * e.eigenvectors.transpose()
-}
 
 /// One run on the model: the truth's road, the filter's road, what the smoother reported
 /// (index of the point it is for, height, sigma), and the filter's priors and posteriors.
@@ -40,20 +32,7 @@ struct Run {
 
 fn run(params: EstimatorParams, seed: u64, steps: usize) -> Run {
     let mut estimator = Estimator::new(params, 0.0).unwrap();
-    let d: Discrete = estimator.discrete(H).clone();
-    let q_sqrt = sqrt_psd(&d.qd);
-    let c = estimator.model().c;
-    let sigmas = [
-        params.noise.sigma_zs_ddot,
-        params.noise.sigma_zu_ddot,
-        params.noise.sigma_susp_deflection,
-    ];
-    let mut k = 0u64;
-    let mut draw = move || {
-        k += 1;
-        standard_normal(seed, 0, k)
-    };
-    let mut x = sqrt_psd(&Estimator::initial_covariance(&params)) * Vector::from_fn(|_, _| draw());
+    let mut truth = ModelTruth::new(&params, H, seed);
     let mut out = Run {
         road: Vec::new(),
         filtered: Vec::new(),
@@ -62,17 +41,9 @@ fn run(params: EstimatorParams, seed: u64, steps: usize) -> Run {
         params,
     };
     for _ in 0..steps {
-        let y = c * x;
-        estimator
-            .set_measurement(Measurement {
-                zs_ddot: y[0] + sigmas[0] * draw(),
-                zu_ddot: y[1] + sigmas[1] * draw(),
-                susp_deflection: y[2] + sigmas[2] * draw(),
-                force: 0.0,
-            })
-            .unwrap();
+        estimator.set_measurement(truth.measure()).unwrap();
         let e = estimator.estimate().unwrap();
-        out.road.push(x[ZR]);
+        out.road.push(truth.x[ZR]);
         out.filtered.push(e.x[ZR]);
         let index = (e.smoothed_time / H).round() as usize;
         out.smoothed.push((index, e.smoothed, e.smoothed_sigma));
@@ -83,7 +54,7 @@ fn run(params: EstimatorParams, seed: u64, steps: usize) -> Run {
             m.susp_deflection,
         ));
         estimator.step(H).unwrap();
-        x = d.ad * x + q_sqrt * Vector::from_fn(|_, _| draw());
+        truth.advance();
     }
     out
 }

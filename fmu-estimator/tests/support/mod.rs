@@ -5,6 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, dead_code)]
 
 pub mod band;
+pub mod model_truth;
 
 use engine::participant::Participant;
 use engine::road::{RandomRoad, RandomRoadSpec, RoadClass as EngineClass};
