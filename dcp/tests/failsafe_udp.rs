@@ -123,8 +123,9 @@ fn silent_inputs_ramp_to_the_safe_value_within_13_ms_then_the_slave_stops() {
         matches!(ended, Ended::Error(ref m) if m.contains("no input for")),
         "{ended:?}"
     );
-    // The slave measured the silence from the arrival of the last packet: the safe value was
-    // in force for the tick computed before 13 ms had passed.
+    // The slave measured the silence from the arrival of the last packet to each tick's due
+    // time: the safe value was in force for the tick due before 13 ms had passed (whenever
+    // the OS let it be computed).
     let safe_after = stats.safe_after.unwrap();
     assert!(safe_after <= Duration::from_millis(13), "{safe_after:?}");
     // The echoed force went down from 1000 N through intermediate values (the ramp), to 0 N.

@@ -55,7 +55,8 @@ pub struct SlaveStats {
     pub late_inputs: u64,
     /// SRT ticks computed more than one tick after their deadline.
     pub late_ticks: u64,
-    /// How long after the last input the fail-safe reached its safe values, if it did.
+    /// How long after the last input the fail-safe reached its safe values, if it did: the
+    /// silence at the due time of the first tick with the safe values in force.
     pub safe_after: Option<Duration>,
 }
 
@@ -815,17 +816,20 @@ impl Slave {
             if now.saturating_duration_since(due) > clock.tick {
                 self.stats.late_ticks += 1;
             }
-            self.tick_once(clock, due, now, &mut out);
+            self.tick_once(clock, due, &mut out);
         }
         out
     }
 
     /// One SRT tick: inputs (or the fail-safe's values), one step, the outputs when due.
-    /// The tick due at `due`, computed at `now`. The inputs are fresh when a packet came after
-    /// the tick before (the master sends one per point); only then does silence count.
-    fn tick_once(&mut self, clock: Clock, due: Instant, now: Instant, out: &mut Vec<Action>) {
+    /// The tick due at `due`. The inputs are fresh when a packet came after the tick before
+    /// (the master sends one per point); only then does silence count.
+    fn tick_once(&mut self, clock: Clock, due: Instant, out: &mut Vec<Action>) {
         let last = self.last_input.unwrap_or(clock.origin);
-        let silence = now.saturating_duration_since(last);
+        // The silence at the tick's due time, not at the instant the OS let it be computed: the
+        // value in force over a tick depends on the schedule alone, and a tick the OS runs late
+        // (counted in `late_ticks`) does not move the fail-safe's deadline.
+        let silence = due.saturating_duration_since(last);
         let fresh = last >= due.checked_sub(clock.tick).unwrap_or(clock.origin);
         let phase = match fresh {
             true => Phase::Hold,
