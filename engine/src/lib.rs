@@ -40,6 +40,7 @@ pub mod pass;
 pub mod results;
 pub mod road;
 pub mod sensors;
+pub mod spec_value;
 pub mod ssp;
 pub mod system;
 pub mod system_file;

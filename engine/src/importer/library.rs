@@ -72,16 +72,18 @@ pub struct Fmi2Library {
     _library: Library,
 }
 
-/// Resolves symbols of one library, naming the library and the function when one is missing.
-struct Resolver<'a> {
-    library: &'a Library,
-    path: &'a Path,
+/// Resolves symbols of one library, naming the library and the function when one is missing
+/// (the FMI 2 and the FMI 3 libraries alike).
+pub(super) struct Resolver<'a> {
+    pub(super) library: &'a Library,
+    pub(super) path: &'a Path,
 }
 
 impl Resolver<'_> {
     /// # Safety
-    /// `T` must be the function pointer type that fmi2FunctionTypes.h gives `name`.
-    unsafe fn required<T: Copy>(&self, name: &'static str) -> Result<T, ImportError> {
+    /// `T` must be the function pointer type that the standard's function types header
+    /// (fmi2FunctionTypes.h, fmi3FunctionTypes.h) gives `name`.
+    pub(super) unsafe fn required<T: Copy>(&self, name: &'static str) -> Result<T, ImportError> {
         // SAFETY: the caller's contract is the same as `needed`'s.
         unsafe { self.needed(name, "") }
     }
@@ -105,13 +107,13 @@ impl Resolver<'_> {
 
     /// # Safety
     /// As for [`Resolver::required`].
-    unsafe fn needed<T: Copy>(
+    pub(super) unsafe fn needed<T: Copy>(
         &self,
         name: &'static str,
         reason: &'static str,
     ) -> Result<T, ImportError> {
         // SAFETY: the caller passes the standard's type for `name`; the value is copied out and used only while the library stays loaded,
-        // which Fmi2Library guarantees by owning it.
+        // which the library struct that owns it (Fmi2Library, Fmi3Library) guarantees.
         let symbol = unsafe { self.library.get::<T>(name.as_bytes()) };
         symbol
             .map(|symbol| *symbol)

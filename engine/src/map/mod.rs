@@ -22,6 +22,8 @@ pub mod lookahead;
 use serde::Deserialize;
 use thiserror::Error;
 
+use crate::spec_value::{BadValue, require};
+
 use crate::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
 use follow::{FollowSpec, Follower};
 use gnss::Gnss;
@@ -70,13 +72,8 @@ fn default_confidence() -> String {
 /// A map description that cannot be used.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum MapSpecError {
-    #[error("{key} = {value} {unit}: {rule}")]
-    Value {
-        key: &'static str,
-        value: f64,
-        unit: &'static str,
-        rule: &'static str,
-    },
+    #[error(transparent)]
+    Value(#[from] BadValue),
     #[error("ahead = {0}: give between 1 and 10000 heights ahead")]
     Ahead(usize),
     #[error("the outputs `{0}` would have the same name as another port")]
@@ -86,28 +83,16 @@ pub enum MapSpecError {
 impl MapSpec {
     /// Checks every value, so reading never fails on them.
     pub fn validate(&self) -> Result<(), MapSpecError> {
-        let check = |key, value: f64, unit, ok: bool, rule| {
-            if value.is_finite() && ok {
-                Ok(())
-            } else {
-                Err(MapSpecError::Value {
-                    key,
-                    value,
-                    unit,
-                    rule,
-                })
-            }
-        };
-        check("speed", self.speed, "m/s", self.speed > 0.0, "must be > 0")?;
-        check(
+        require("speed", self.speed, "m/s", self.speed > 0.0, "must be > 0")?;
+        require(
             "spacing",
             self.spacing,
             "s",
             self.spacing > 0.0,
             "must be > 0",
         )?;
-        check("gnss_bias", self.gnss_bias, "m", true, "must be finite")?;
-        check(
+        require("gnss_bias", self.gnss_bias, "m", true, "must be finite")?;
+        require(
             "gnss_walk",
             self.gnss_walk,
             "m/sqrt(s)",
@@ -118,23 +103,23 @@ impl MapSpec {
             return Err(MapSpecError::Ahead(self.ahead));
         }
         if let Some(a) = &self.align {
-            check("align.length", a.length, "m", a.length > 0.0, "must be > 0")?;
-            check(
+            require("align.length", a.length, "m", a.length > 0.0, "must be > 0")?;
+            require(
                 "align.interval",
                 a.interval,
                 "s",
                 a.interval > 0.0,
                 "must be > 0",
             )?;
-            check("align.window", a.window, "m", a.window > 0.0, "must be > 0")?;
-            check(
+            require("align.window", a.window, "m", a.window > 0.0, "must be > 0")?;
+            require(
                 "align.high_pass",
                 a.high_pass,
                 "m",
                 a.high_pass >= 0.0,
                 "must be >= 0",
             )?;
-            check(
+            require(
                 "align.min_correlation",
                 a.min_correlation,
                 "",

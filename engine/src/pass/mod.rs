@@ -21,6 +21,8 @@ mod upload;
 use serde::Deserialize;
 use thiserror::Error;
 
+use crate::spec_value::{BadValue, require};
+
 use crate::participant::{Direction, Participant, ParticipantError, Port, PortType, StepOutcome};
 
 pub use upload::profile_for_upload;
@@ -88,13 +90,8 @@ fn default_high_pass() -> f64 {
 /// A pass description that cannot be used.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PassSpecError {
-    #[error("{key} = {value} {unit}: {rule}")]
-    Value {
-        key: &'static str,
-        value: f64,
-        unit: &'static str,
-        rule: &'static str,
-    },
+    #[error(transparent)]
+    Value(#[from] BadValue),
     #[error(
         "give the GNSS error as `gnss_offset` (m) or as `gnss_sigma` (m) with `gnss_seed`, not both"
     )]
@@ -108,35 +105,23 @@ pub enum PassSpecError {
 impl PassSpec {
     /// Checks every value, so recording never fails on them.
     pub fn validate(&self) -> Result<(), PassSpecError> {
-        let check = |key, value: f64, unit, ok: bool, rule| {
-            if value.is_finite() && ok {
-                Ok(())
-            } else {
-                Err(PassSpecError::Value {
-                    key,
-                    value,
-                    unit,
-                    rule,
-                })
-            }
-        };
-        check("speed", self.speed, "m/s", self.speed > 0.0, "must be > 0")?;
-        check(
+        require("speed", self.speed, "m/s", self.speed > 0.0, "must be > 0")?;
+        require(
             "high_pass",
             self.high_pass,
             "m",
             self.high_pass >= 0.0,
             "must be >= 0 (0: none)",
         )?;
-        check("skip", self.skip, "s", self.skip >= 0.0, "must be >= 0")?;
+        require("skip", self.skip, "s", self.skip >= 0.0, "must be >= 0")?;
         if let Some(offset) = self.gnss_offset {
-            check("gnss_offset", offset, "m", true, "must be finite")?;
+            require("gnss_offset", offset, "m", true, "must be finite")?;
         }
         if let Some(sigma) = self.gnss_sigma {
-            check("gnss_sigma", sigma, "m", sigma >= 0.0, "must be >= 0")?;
+            require("gnss_sigma", sigma, "m", sigma >= 0.0, "must be >= 0")?;
         }
         if let Some(started) = self.started {
-            check("started", started, "s", started >= 0.0, "must be >= 0")?;
+            require("started", started, "s", started >= 0.0, "must be >= 0")?;
         }
         match (self.gnss_offset, self.gnss_sigma, self.gnss_seed) {
             (Some(_), Some(_), _) | (Some(_), None, Some(_)) => Err(PassSpecError::BothGnss),

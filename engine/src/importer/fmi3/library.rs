@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use libloading::Library;
 
 use super::super::error::ImportError;
+use super::super::library::Resolver;
 use fmi_abi::fmi3::*;
 use modeldesc::fmi3::Fmi3CoSimulation;
 
@@ -77,32 +78,6 @@ pub struct Fmi3Library {
     _library: Library,
 }
 
-struct Resolver<'a> {
-    library: &'a Library,
-    path: &'a Path,
-}
-
-impl Resolver<'_> {
-    /// # Safety
-    /// `T` must be the function pointer type fmi3FunctionTypes.h gives `name`.
-    unsafe fn get<T: Copy>(
-        &self,
-        name: &'static str,
-        reason: &'static str,
-    ) -> Result<T, ImportError> {
-        // SAFETY: the caller pairs `name` with its type; the pointer is used only while the
-        // library stays loaded, which Fmi3Library guarantees by owning it.
-        let symbol = unsafe { self.library.get::<T>(name.as_bytes()) };
-        symbol
-            .map(|s| *s)
-            .map_err(|_| ImportError::MissingFunction {
-                library: self.path.to_path_buf(),
-                function: name,
-                reason,
-            })
-    }
-}
-
 impl Fmi3Library {
     /// Loads the library at `path`; resolves every Co-Simulation function, and the optional
     /// groups that `cs` declares.
@@ -120,39 +95,39 @@ impl Fmi3Library {
         // SAFETY: each name is paired with its fmi3FunctionTypes.h type by the field it fills.
         unsafe {
             Ok(Self {
-                set_debug_logging: r.get("fmi3SetDebugLogging", "")?,
-                instantiate: r.get("fmi3InstantiateCoSimulation", "")?,
-                free_instance: r.get("fmi3FreeInstance", "")?,
-                enter_initialization_mode: r.get("fmi3EnterInitializationMode", "")?,
-                exit_initialization_mode: r.get("fmi3ExitInitializationMode", "")?,
-                terminate: r.get("fmi3Terminate", "")?,
-                get_float32: r.get("fmi3GetFloat32", "")?,
-                get_float64: r.get("fmi3GetFloat64", "")?,
-                get_int8: r.get("fmi3GetInt8", "")?,
-                get_uint8: r.get("fmi3GetUInt8", "")?,
-                get_int16: r.get("fmi3GetInt16", "")?,
-                get_uint16: r.get("fmi3GetUInt16", "")?,
-                get_int32: r.get("fmi3GetInt32", "")?,
-                get_uint32: r.get("fmi3GetUInt32", "")?,
-                get_int64: r.get("fmi3GetInt64", "")?,
-                get_uint64: r.get("fmi3GetUInt64", "")?,
-                get_boolean: r.get("fmi3GetBoolean", "")?,
-                get_string: r.get("fmi3GetString", "")?,
-                get_binary: r.get("fmi3GetBinary", "")?,
-                set_float32: r.get("fmi3SetFloat32", "")?,
-                set_float64: r.get("fmi3SetFloat64", "")?,
-                set_int8: r.get("fmi3SetInt8", "")?,
-                set_uint8: r.get("fmi3SetUInt8", "")?,
-                set_int16: r.get("fmi3SetInt16", "")?,
-                set_uint16: r.get("fmi3SetUInt16", "")?,
-                set_int32: r.get("fmi3SetInt32", "")?,
-                set_uint32: r.get("fmi3SetUInt32", "")?,
-                set_int64: r.get("fmi3SetInt64", "")?,
-                set_uint64: r.get("fmi3SetUInt64", "")?,
-                set_boolean: r.get("fmi3SetBoolean", "")?,
-                set_string: r.get("fmi3SetString", "")?,
-                set_binary: r.get("fmi3SetBinary", "")?,
-                do_step: r.get("fmi3DoStep", "")?,
+                set_debug_logging: r.required("fmi3SetDebugLogging")?,
+                instantiate: r.required("fmi3InstantiateCoSimulation")?,
+                free_instance: r.required("fmi3FreeInstance")?,
+                enter_initialization_mode: r.required("fmi3EnterInitializationMode")?,
+                exit_initialization_mode: r.required("fmi3ExitInitializationMode")?,
+                terminate: r.required("fmi3Terminate")?,
+                get_float32: r.required("fmi3GetFloat32")?,
+                get_float64: r.required("fmi3GetFloat64")?,
+                get_int8: r.required("fmi3GetInt8")?,
+                get_uint8: r.required("fmi3GetUInt8")?,
+                get_int16: r.required("fmi3GetInt16")?,
+                get_uint16: r.required("fmi3GetUInt16")?,
+                get_int32: r.required("fmi3GetInt32")?,
+                get_uint32: r.required("fmi3GetUInt32")?,
+                get_int64: r.required("fmi3GetInt64")?,
+                get_uint64: r.required("fmi3GetUInt64")?,
+                get_boolean: r.required("fmi3GetBoolean")?,
+                get_string: r.required("fmi3GetString")?,
+                get_binary: r.required("fmi3GetBinary")?,
+                set_float32: r.required("fmi3SetFloat32")?,
+                set_float64: r.required("fmi3SetFloat64")?,
+                set_int8: r.required("fmi3SetInt8")?,
+                set_uint8: r.required("fmi3SetUInt8")?,
+                set_int16: r.required("fmi3SetInt16")?,
+                set_uint16: r.required("fmi3SetUInt16")?,
+                set_int32: r.required("fmi3SetInt32")?,
+                set_uint32: r.required("fmi3SetUInt32")?,
+                set_int64: r.required("fmi3SetInt64")?,
+                set_uint64: r.required("fmi3SetUInt64")?,
+                set_boolean: r.required("fmi3SetBoolean")?,
+                set_string: r.required("fmi3SetString")?,
+                set_binary: r.required("fmi3SetBinary")?,
+                do_step: r.required("fmi3DoStep")?,
                 events: events(&r, cs.has_event_mode)?,
                 state: state(&r, cs.can_get_and_set_fmu_state)?,
                 serialize: serialize(&r, cs.can_serialize_fmu_state)?,
@@ -176,9 +151,9 @@ fn events(r: &Resolver<'_>, wanted: bool) -> Result<Option<EventFunctions>, Impo
     // SAFETY: names paired with their fmi3FunctionTypes.h types.
     unsafe {
         Ok(Some(EventFunctions {
-            enter_event_mode: r.get("fmi3EnterEventMode", FLAG)?,
-            update_discrete_states: r.get("fmi3UpdateDiscreteStates", FLAG)?,
-            enter_step_mode: r.get("fmi3EnterStepMode", FLAG)?,
+            enter_event_mode: r.needed("fmi3EnterEventMode", FLAG)?,
+            update_discrete_states: r.needed("fmi3UpdateDiscreteStates", FLAG)?,
+            enter_step_mode: r.needed("fmi3EnterStepMode", FLAG)?,
         }))
     }
 }
@@ -191,9 +166,9 @@ fn state(r: &Resolver<'_>, wanted: bool) -> Result<Option<StateFunctions>, Impor
     // SAFETY: names paired with their fmi3FunctionTypes.h types.
     unsafe {
         Ok(Some(StateFunctions {
-            get: r.get("fmi3GetFMUState", FLAG)?,
-            set: r.get("fmi3SetFMUState", FLAG)?,
-            free: r.get("fmi3FreeFMUState", FLAG)?,
+            get: r.needed("fmi3GetFMUState", FLAG)?,
+            set: r.needed("fmi3SetFMUState", FLAG)?,
+            free: r.needed("fmi3FreeFMUState", FLAG)?,
         }))
     }
 }
@@ -206,9 +181,9 @@ fn serialize(r: &Resolver<'_>, wanted: bool) -> Result<Option<SerializeFunctions
     // SAFETY: names paired with their fmi3FunctionTypes.h types.
     unsafe {
         Ok(Some(SerializeFunctions {
-            size: r.get("fmi3SerializedFMUStateSize", FLAG)?,
-            serialize: r.get("fmi3SerializeFMUState", FLAG)?,
-            deserialize: r.get("fmi3DeserializeFMUState", FLAG)?,
+            size: r.needed("fmi3SerializedFMUStateSize", FLAG)?,
+            serialize: r.needed("fmi3SerializeFMUState", FLAG)?,
+            deserialize: r.needed("fmi3DeserializeFMUState", FLAG)?,
         }))
     }
 }
