@@ -99,6 +99,11 @@ fn reference_rows(dir: &Path) -> String {
 
 /// One faulty build, isolated: exit code 3, the report, the rows before the fault, no child.
 fn crashes(define: &str, extra: &[&str], cause: &str) {
+    crashes_in(define, extra, "fmi2DoStep at t = 0.5 s", cause);
+}
+
+/// One faulty build, isolated, whose fault is in `call_at` (`fmi2DoStep at t = 0.5 s`).
+fn crashes_in(define: &str, extra: &[&str], call_at: &str, cause: &str) {
     let dir = scratch(&format!("isolate-{}", define.trim_start_matches("-D")));
     let expected = reference_rows(&dir);
     let fmu = decay_folder(&dir, "faulty", &[define]);
@@ -108,7 +113,7 @@ fn crashes(define: &str, extra: &[&str], cause: &str) {
     let out = simulate(&fmu, &csv, &args);
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(CRASHED), "{stderr}");
-    let report = format!("Crash: fmi2DoStep at t = 0.5 s: {cause}");
+    let report = format!("Crash: {call_at}: {cause}");
     assert!(stderr.contains(&report), "{report:?} not in {stderr}");
     assert!(stderr.contains("decay"), "the FMU is named: {stderr}");
     assert!(
@@ -126,6 +131,19 @@ fn crashes(define: &str, extra: &[&str], cause: &str) {
 #[test]
 fn null_dereference_is_a_crash_report_with_sigsegv() {
     crashes("-DCRASH_NULL", &[], "killed by SIGSEGV");
+}
+
+/// The outputs read after a step travel with the step (the child reads them before it
+/// answers): a crash in that read is still reported as the read, at the step's end, as the
+/// read of an FMU in process would be, and the row of that time is not written.
+#[test]
+fn a_crash_in_the_read_after_a_step_names_the_read_and_its_time() {
+    crashes_in(
+        "-DCRASH_GET",
+        &[],
+        "fmi2GetReal at t = 0.51 s",
+        "killed by SIGSEGV",
+    );
 }
 
 #[test]

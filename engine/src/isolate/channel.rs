@@ -4,7 +4,7 @@
 //!
 //! Layout: 16 32-bit words of header (the state the futex waits on, who sleeps, op, count,
 //! status, byte length, the counts of the carried sets, the call in progress, the spin
-//! allowed), then 64-bit words: time, step, a result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
+//! allowed, the outputs read after a step), then 64-bit words: time, step, a result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
 //! request, [`CAPACITY`] references and values of the sets carried along (set calls need no
 //! answer, so they wait for the next call that does and travel with it), and [`BYTE_WORDS`]
 //! words of bytes (strings, messages, snapshots).
@@ -43,6 +43,7 @@ const PRESET_INTEGERS: usize = 9;
 const PRESET_BOOLEANS: usize = 10;
 const CURRENT: usize = 11;
 const MAY_SPIN: usize = 12;
+const FOLLOW: usize = 13;
 
 const TIME: usize = 0;
 const STEP: usize = 1;
@@ -304,6 +305,10 @@ pub enum Field {
     /// The operation the child is in (a carried set, or the request's own), written by the
     /// child before each call of its participant, so a crash report names the right call.
     Current,
+    /// In a step request, how many real references of the reference slots the child reads
+    /// right after a completed step; in the answer, 1 when the value slots hold them (the
+    /// read-ahead of [`super::proxy`]), else 0.
+    Follow,
 }
 
 impl Field {
@@ -317,6 +322,7 @@ impl Field {
             Field::PresetIntegers => PRESET_INTEGERS,
             Field::PresetBooleans => PRESET_BOOLEANS,
             Field::Current => CURRENT,
+            Field::Follow => FOLLOW,
         }
     }
 }

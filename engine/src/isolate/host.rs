@@ -384,9 +384,16 @@ fn answer(
         }
         Op::DoStep => {
             let (time, step) = channel.time();
+            let follow = channel.get(Field::Follow) != 0;
+            channel.set(Field::Follow, 0);
             participant.do_step(time, step).map(|outcome| {
                 let code = match outcome {
-                    StepOutcome::Completed => COMPLETED,
+                    StepOutcome::Completed => {
+                        if follow {
+                            read_ahead(channel, participant, refs, &mut buffers.reals);
+                        }
+                        COMPLETED
+                    }
                     StepOutcome::Discarded => DISCARDED,
                     StepOutcome::Terminated { at } => {
                         channel.set_result(at);
@@ -412,6 +419,26 @@ fn answer(
     match result {
         Ok(()) => Ok(Status::Ok),
         Err(error) => failed(channel, &error),
+    }
+}
+
+/// Reads the outputs `refs` right after a completed step into the value slots, so the parent's
+/// next `get_real` of them needs no exchange of its own. The parent asks only for what it read
+/// after the last step, and the values are those its own call would get now: an FMU's outputs
+/// change only with a set or a step (and a set makes the parent forget them). A read that
+/// fails says nothing: the parent's own call then repeats it and gets the error.
+fn read_ahead(
+    channel: &Channel,
+    participant: &mut dyn Participant,
+    refs: &[u32],
+    reals: &mut Vec<f64>,
+) {
+    channel.set(Field::Current, Op::GetReal as u32);
+    reals.clear();
+    reals.resize(refs.len(), 0.0);
+    if participant.get_real(refs, reals).is_ok() {
+        store(channel.values(), reals.iter().map(|v| v.to_bits()));
+        channel.set(Field::Follow, 1);
     }
 }
 

@@ -56,6 +56,8 @@ pub struct Isolated {
     point: Option<f64>,
     /// Sets made since the last request, handed on with the next one.
     pending: Pending,
+    /// The outputs the child read right after the last step, for the reads that follow it.
+    ahead: ReadAhead,
     call_timeout: Option<Duration>,
     call_prefix: &'static str,
     /// Whatever must outlive the child (the parent's unpacked FMU folder).
@@ -101,6 +103,7 @@ impl Isolated {
             time: 0.0,
             point: None,
             pending: Pending::default(),
+            ahead: ReadAhead::default(),
             call_timeout: host.call_timeout,
             call_prefix: host.call_prefix,
             _keep: keep,
@@ -167,8 +170,13 @@ impl Isolated {
             None => self.kill_for_timeout(),
         };
         self.gone = Some(cause.clone());
-        // The child says which call it was in (a carried set, or the request's own).
+        // The child says which call it was in (a carried set, the request's own, or the read
+        // after a step, which happens at the step's end).
         let current = Op::from_code(self.channel.get(Field::Current)).unwrap_or(op);
+        if op == Op::DoStep && current == Op::GetReal {
+            let (time, step) = self.channel.time();
+            self.time = time + step;
+        }
         Err(self.crashed(current, cause))
     }
 
@@ -220,14 +228,6 @@ impl Isolated {
         }
     }
 
-    /// Writes `refs` into the reference slots.
-    fn put_refs(&self, refs: &[u32]) {
-        for (slot, r) in self.channel.refs().iter().zip(refs) {
-            slot.store(u64::from(*r), Ordering::Relaxed);
-        }
-        self.channel.set(Field::Count, refs.len() as u32);
-    }
-
     /// Sets values of one type, in batches of [`CAPACITY`], each value as 64 bits.
     /// Sets are carried with the next request that needs an answer (their errors come back
     /// with it, still naming the set call), so they cost no exchange of their own.
@@ -245,6 +245,7 @@ impl Isolated {
                 values.len()
             )));
         }
+        self.ahead.forget();
         for (r, v) in refs.iter().zip(values) {
             if self.pending.len() == CAPACITY {
                 self.flush()?;
@@ -270,7 +271,7 @@ impl Isolated {
             )));
         }
         for (refs, values) in refs.chunks(CAPACITY).zip(values.chunks_mut(CAPACITY)) {
-            self.put_refs(refs);
+            put_refs(&self.channel, refs);
             self.call(op)?;
             for (slot, v) in self.channel.values().iter().zip(values.iter_mut()) {
                 *v = from_bits(slot.load(Ordering::Relaxed));
@@ -313,6 +314,14 @@ impl Drop for Isolated {
         self.end_child();
         CHILDREN.fetch_sub(1, Ordering::Relaxed);
     }
+}
+
+/// Writes `refs` into the reference slots.
+fn put_refs(channel: &Channel, refs: &[u32]) {
+    for (slot, r) in channel.refs().iter().zip(refs) {
+        slot.store(u64::from(*r), Ordering::Relaxed);
+    }
+    channel.set(Field::Count, refs.len() as u32);
 }
 
 /// Isolated children alive in this process (all runs, all threads of a sweep).
@@ -414,6 +423,7 @@ impl Participant for Isolated {
         stop_time: Option<f64>,
     ) -> Result<(), ParticipantError> {
         self.time = start_time;
+        self.ahead.forget();
         self.channel
             .set_time(start_time, stop_time.unwrap_or(f64::NAN));
         self.channel
@@ -426,7 +436,12 @@ impl Participant for Isolated {
     }
 
     fn get_real(&mut self, refs: &[u32], values: &mut [f64]) -> Result<(), ParticipantError> {
-        self.get_values(Op::GetReal, refs, values, f64::from_bits)
+        if self.ahead.serve(refs, values) {
+            return Ok(());
+        }
+        self.get_values(Op::GetReal, refs, values, f64::from_bits)?;
+        self.ahead.learn(refs);
+        Ok(())
     }
 
     fn set_integer(&mut self, refs: &[u32], values: &[i32]) -> Result<(), ParticipantError> {
@@ -449,13 +464,14 @@ impl Participant for Isolated {
         if refs.is_empty() {
             return Ok(());
         }
+        self.ahead.forget();
         self.flush()?;
         let bytes = postcard::to_allocvec(values).map_err(|e| self.other(e.to_string()))?;
         self.put_bytes(&bytes)?;
         if refs.len() > CAPACITY {
             return Err(self.other(format!("more than {CAPACITY} strings in one call")));
         }
-        self.put_refs(refs);
+        put_refs(&self.channel, refs);
         self.call(Op::SetString)
     }
 
@@ -471,7 +487,7 @@ impl Participant for Isolated {
                 values.len()
             )));
         }
-        self.put_refs(refs);
+        put_refs(&self.channel, refs);
         self.call(Op::GetString)?;
         let got: Vec<String> = postcard::from_bytes(&self.channel.read_bytes())
             .map_err(|e| self.other(format!("unreadable strings from the child: {e}")))?;
@@ -500,6 +516,10 @@ impl Participant for Isolated {
     fn do_step(&mut self, time: f64, step: f64) -> Result<StepOutcome, ParticipantError> {
         self.time = time;
         self.channel.set_time(time, step);
+        let follow = self.ahead.next_step();
+        put_refs(&self.channel, follow);
+        self.channel
+            .set(Field::Follow, u32::from(!follow.is_empty()));
         self.call(Op::DoStep)?;
         let outcome = match self.channel.get(Field::Count) {
             COMPLETED => StepOutcome::Completed,
@@ -511,6 +531,8 @@ impl Participant for Isolated {
         };
         if outcome == StepOutcome::Completed {
             self.time = time + step;
+            let read = self.channel.get(Field::Follow) == 1;
+            self.ahead.stepped(read.then(|| self.channel.values()));
         }
         Ok(outcome)
     }
@@ -520,6 +542,7 @@ impl Participant for Isolated {
         if self.gone.is_some() {
             return Ok(());
         }
+        self.ahead.forget();
         self.call(Op::Terminate)
     }
 
@@ -533,6 +556,7 @@ impl Participant for Isolated {
     }
 
     fn restore_state(&mut self, snapshot: &Snapshot) -> Result<(), ParticipantError> {
+        self.ahead.forget();
         self.flush()?;
         self.put_bytes(&snapshot.0)?;
         self.call(Op::RestoreState)
@@ -584,5 +608,183 @@ impl Pending {
         self.reals.clear();
         self.integers.clear();
         self.booleans.clear();
+    }
+}
+
+/// The outputs the parent reads right after a step, read by the child with the step itself:
+/// a coupled step reads a participant's outputs just after its step (to hand them on), and
+/// without this each read is one more exchange between the processes. What to read is learned:
+/// the references read after one step, before any set, are asked for with the next. A value
+/// is served only while nothing could have changed it since the step: any set, restore,
+/// initialization or termination forgets them. A communication point does not: the child
+/// hosts an FMU, whose outputs only sets and steps change (it keeps its own clock).
+#[derive(Debug, Default)]
+struct ReadAhead {
+    /// The references asked for with the last step, in the order of `values`.
+    follow: Vec<u32>,
+    /// Their values (bits) as the child read them after the step, while `fresh`.
+    values: Vec<u64>,
+    fresh: bool,
+    /// References read since the last step and before any set: what to ask for next time.
+    read: Vec<u32>,
+    /// Whether reads now are still "right after the step".
+    after_step: bool,
+}
+
+/// The most references searched one by one for a read that is not the whole set asked for.
+const SEARCH_MAX: usize = 64;
+
+impl ReadAhead {
+    /// What to ask for with the step about to be made (what was read after the last one); the
+    /// values held so far are forgotten.
+    fn next_step(&mut self) -> &[u32] {
+        self.forget();
+        self.follow = std::mem::take(&mut self.read);
+        &self.follow
+    }
+
+    /// The step completed; `values` holds what the child read with it (None: it read nothing).
+    fn stepped(&mut self, values: Option<&[std::sync::atomic::AtomicU64]>) {
+        self.after_step = true;
+        self.read.clear();
+        if let Some(slots) = values {
+            self.values.clear();
+            self.values.extend(
+                slots[..self.follow.len()]
+                    .iter()
+                    .map(|s| s.load(Ordering::Relaxed)),
+            );
+            self.fresh = true;
+        }
+    }
+
+    /// Something may have changed the outputs: nothing held is served any more.
+    fn forget(&mut self) {
+        self.fresh = false;
+        self.after_step = false;
+    }
+
+    /// Serves a read from the values held, if they are fresh and hold every reference.
+    fn serve(&mut self, refs: &[u32], values: &mut [f64]) -> bool {
+        if !self.fresh || refs.len() != values.len() {
+            return false;
+        }
+        if refs == self.follow.as_slice() {
+            for (value, bits) in values.iter_mut().zip(&self.values) {
+                *value = f64::from_bits(*bits);
+            }
+        } else {
+            if self.follow.len() > SEARCH_MAX {
+                return false;
+            }
+            let find = |r: &u32| self.follow.iter().position(|f| f == r);
+            if refs.iter().any(|r| find(r).is_none()) {
+                return false;
+            }
+            for (value, r) in values.iter_mut().zip(refs) {
+                if let Some(i) = find(r) {
+                    *value = f64::from_bits(self.values[i]);
+                }
+            }
+        }
+        self.learn(refs);
+        true
+    }
+
+    /// Remembers the references of a read made right after the step, to ask for next time.
+    fn learn(&mut self, refs: &[u32]) {
+        if !self.after_step {
+            return;
+        }
+        if self.read.is_empty() {
+            self.read.extend(refs.iter().take(CAPACITY));
+        } else if self.read.len() + refs.len() <= SEARCH_MAX {
+            for r in refs {
+                if !self.read.contains(r) {
+                    self.read.push(*r);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicU64;
+
+    /// The value slots of a child that read `values` after the step.
+    fn slots(values: &[f64]) -> Vec<AtomicU64> {
+        values.iter().map(|v| AtomicU64::new(v.to_bits())).collect()
+    }
+
+    /// A read-ahead that has learned to follow `refs` and holds `values` read with the step.
+    fn after_a_step(refs: &[u32], values: &[f64]) -> ReadAhead {
+        let mut ahead = ReadAhead::default();
+        assert!(
+            ahead.next_step().is_empty(),
+            "nothing is asked before a read"
+        );
+        ahead.stepped(None);
+        ahead.learn(refs);
+        assert_eq!(ahead.next_step(), refs);
+        ahead.stepped(Some(&slots(values)));
+        ahead
+    }
+
+    #[test]
+    fn the_reads_after_one_step_are_asked_for_with_the_next_and_served() {
+        let mut ahead = after_a_step(&[4, 0, 7], &[1.5, -2.0, 3.25]);
+        let mut got = [0.0; 3];
+        assert!(ahead.serve(&[4, 0, 7], &mut got));
+        assert_eq!(got, [1.5, -2.0, 3.25]);
+        // A part of them, in any order, as well; and they are asked for again.
+        let mut part = [0.0; 2];
+        assert!(ahead.serve(&[7, 4], &mut part));
+        assert_eq!(part, [3.25, 1.5]);
+        assert_eq!(ahead.next_step(), [4, 0, 7]);
+    }
+
+    #[test]
+    fn a_reference_not_read_with_the_step_is_not_served() {
+        let mut ahead = after_a_step(&[4, 0], &[1.0, 2.0]);
+        let mut got = [0.0; 2];
+        assert!(!ahead.serve(&[4, 9], &mut got));
+    }
+
+    #[test]
+    fn a_set_or_the_next_step_forgets_the_values() {
+        let mut ahead = after_a_step(&[1, 2], &[1.0, 2.0]);
+        ahead.forget();
+        let mut got = [0.0; 2];
+        assert!(!ahead.serve(&[1, 2], &mut got), "after a set");
+        // A read after the set is not one to follow: the next step asks for nothing.
+        ahead.learn(&[1, 2]);
+        assert!(ahead.next_step().is_empty());
+
+        let mut ahead = after_a_step(&[1, 2], &[1.0, 2.0]);
+        ahead.next_step();
+        assert!(!ahead.serve(&[1, 2], &mut got), "during the next step");
+    }
+
+    #[test]
+    fn a_step_whose_read_failed_serves_nothing_but_keeps_learning() {
+        let mut ahead = after_a_step(&[1], &[1.0]);
+        ahead.next_step();
+        ahead.stepped(None);
+        let mut got = [0.0];
+        assert!(!ahead.serve(&[1], &mut got));
+        ahead.learn(&[1]);
+        assert_eq!(ahead.next_step(), [1]);
+    }
+
+    #[test]
+    fn reads_after_a_step_are_followed_together_once_each() {
+        let mut ahead = ReadAhead::default();
+        ahead.next_step();
+        ahead.stepped(None);
+        ahead.learn(&[3, 1]);
+        ahead.learn(&[1, 5]);
+        assert_eq!(ahead.next_step(), [3, 1, 5]);
     }
 }

@@ -9,7 +9,9 @@
  * Strict as the standard is: setting the inputs u or n before initialization mode is an error.
  * Compile-time switches: -DOMIT_CANCEL_STEP leaves out a required function, -DOMIT_GET_FMU_STATE
  * an optional one. The faults an isolated FMU must survive, in steps starting at t >= 0.5 s:
- * -DCRASH_NULL dereferences NULL, -DCRASH_ABORT calls abort(), -DCRASH_HANG loops forever.
+ * -DCRASH_NULL dereferences NULL, -DCRASH_ABORT calls abort(), -DCRASH_HANG loops forever;
+ * -DCRASH_GET dereferences NULL in fmi2GetReal once the model's time is past 0.5 s (after the
+ * step from 0.5 s), where an isolated FMU's outputs are read with its step.
  */
 #include <math.h>
 #include <stdio.h>
@@ -165,6 +167,12 @@ static int *int_ref(State *s, fmi2ValueReference vr) {
 
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
     Model *m = c;
+#if defined(CRASH_GET)
+    if (m->s.time > 0.5 + 1e-9) {
+        volatile double *nowhere = NULL;
+        m->s.x = *nowhere;
+    }
+#endif
     for (size_t i = 0; i < n; i++) {
         if (vr[i] == 4) { v[i] = y_of(&m->s); continue; }
         double *p = real_ref(&m->s, vr[i]);
