@@ -153,7 +153,7 @@ impl FmuLoader for Loader {
         fmu.check().map_err(|e| e.to_string())?;
         let host = HostCommand {
             program: isolate::host_program()?,
-            args: isolate::host::fmu_args(fmu.root(), instance, &self.options, self.strict),
+            build: isolate::host::build_request(fmu.root(), instance, &self.options, self.strict),
             fmu: path.display().to_string(),
             instance: instance.to_owned(),
             call_timeout,

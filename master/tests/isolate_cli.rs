@@ -2,8 +2,9 @@
 //! loops forever in fmi2DoStep from t = 0.5 s ends the run with exit code 3 and a report naming
 //! the FMU, the call, the time and the signal; the CSV holds every row up to the last completed
 //! step, equal to the bytes of a well-behaved build of the same model; no child process is left
-//! behind, also when qcar is killed or interrupted; and an isolated well-behaved FMU writes the
-//! bytes the in-process one does (the decay model, and the quarter car with its controller).
+//! behind, also when qcar is killed or interrupted; an isolated well-behaved FMU writes the
+//! bytes the in-process one does (the decay model, and the quarter car with its controller);
+//! and in a sweep, a run whose FMU crashes is a failed row while the study goes on.
 
 // Helpers of a test file fail loudly, like the tests themselves.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -324,4 +325,103 @@ fn the_quarter_car_with_its_controller_isolated_writes_the_same_bytes() {
     }
     assert!(text(&outputs[0]).lines().count() > 1000);
     assert_eq!(outputs[0], outputs[1]);
+}
+
+/// `skyhook_step.toml` with the packaged FMUs, cut to `stop` s, with `extra` appended.
+fn skyhook_experiment(stop: f64, extra: &str) -> String {
+    let (plant, controller) = fmus();
+    let template = fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../experiments/skyhook_step.toml"
+    ))
+    .unwrap();
+    let text = template
+        .replace("../target/fmu/QuarterCar.fmu", plant.to_str().unwrap())
+        .replace(
+            "../target/fmu/SuspensionController.fmu",
+            controller.to_str().unwrap(),
+        )
+        .replace("stop_time = 50.0", &format!("stop_time = {stop:?}"));
+    text + extra
+}
+
+/// Issue 20 item 3: a study whose runs share the experiment, all three FMUs isolated (so the
+/// run's FMUs share one host process), the decay model crashing in the run with k = 3: that
+/// run is a failed row naming the FMU, the call, the time and the signal, the other run's
+/// metrics are those of the same run without the decay model, and no host is left.
+#[test]
+fn in_a_sweep_a_crashing_run_is_a_failed_row_and_the_study_goes_on() {
+    let dir = scratch("isolate-sweep");
+    let decay = decay_folder(&dir, "decay", &["-DCRASH_NULL_IF_K_ABOVE=2"]);
+    let isolated = |text: String| {
+        text.replace("[fmus.plant]\n", "[fmus.plant]\nisolate = true\n")
+            .replace("[fmus.controller]\n", "[fmus.controller]\nisolate = true\n")
+    };
+    let with_decay = format!(
+        "\n[fmus.decay]\npath = '{}'\nisolate = true\n\n[fmus.decay.start]\nk = 1.0\n",
+        decay.display()
+    );
+    let study = dir.join("study.toml");
+    fs::write(&study, isolated(skyhook_experiment(1.0, &with_decay))).unwrap();
+    let out = dir.join("out");
+    let sweep = qcar(&[
+        "sweep",
+        study.to_str().unwrap(),
+        "--vary",
+        "decay.k=1,3",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = text(&sweep.stderr);
+    assert!(sweep.status.success(), "{stderr}");
+    assert!(stderr.contains("1 failed"), "{stderr}");
+    let rows = runs(&out);
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(rows[0]["error"], "", "k = 1 finishes: {rows:?}");
+    let error = &rows[1]["error"];
+    assert!(
+        error.contains("decay")
+            && error.contains("Crash: fmi2DoStep at t = 0.5 s: killed by SIGSEGV"),
+        "k = 3 is a crash row: {error}"
+    );
+    assert_eq!(rows[1]["wk_rms_m_s2"], "", "a failed run has no metrics");
+
+    // The finished row is the run without the decay model (which is connected to nothing).
+    let alone = dir.join("alone.toml");
+    fs::write(&alone, skyhook_experiment(1.0, "")).unwrap();
+    let alone_out = dir.join("alone");
+    let single = qcar(&[
+        "sweep",
+        alone.to_str().unwrap(),
+        "--vary",
+        "controller.kb=-15000",
+        "--output",
+        alone_out.to_str().unwrap(),
+    ]);
+    assert!(single.status.success(), "{}", text(&single.stderr));
+    let wk = &rows[0]["wk_rms_m_s2"];
+    assert!(!wk.is_empty());
+    assert_eq!(wk, &runs(&alone_out)[0]["wk_rms_m_s2"]);
+    assert_no_child(dir.to_str().unwrap());
+}
+
+/// The rows of a study's runs.csv, by column name.
+fn runs(study: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut reader = csv::Reader::from_path(study.join("runs.csv")).unwrap();
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    reader
+        .records()
+        .map(|r| {
+            header
+                .iter()
+                .cloned()
+                .zip(r.unwrap().iter().map(str::to_owned))
+                .collect()
+        })
+        .collect()
 }

@@ -4,7 +4,7 @@
 //!
 //! Layout: 16 32-bit words of header (the state the futex waits on, who sleeps, op, count,
 //! status, byte length, the counts of the carried sets, the call in progress, the spin
-//! allowed, the outputs read after a step), then 64-bit words: time, step, a result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
+//! allowed, the outputs read after a step, the participant addressed), then 64-bit words: time, step, a result, a communication point, then [`CAPACITY`] references and [`CAPACITY`] values of the
 //! request, [`CAPACITY`] references and values of the sets carried along (set calls need no
 //! answer, so they wait for the next call that does and travel with it), and [`BYTE_WORDS`]
 //! words of bytes (strings, messages, snapshots).
@@ -44,6 +44,7 @@ const PRESET_BOOLEANS: usize = 10;
 const CURRENT: usize = 11;
 const MAY_SPIN: usize = 12;
 const FOLLOW: usize = 13;
+const TARGET: usize = 14;
 
 const TIME: usize = 0;
 const STEP: usize = 1;
@@ -309,6 +310,8 @@ pub enum Field {
     /// right after a completed step; in the answer, 1 when the value slots hold them (the
     /// read-ahead of [`super::proxy`]), else 0.
     Follow,
+    /// Which of the host's participants a request is for (their order of [`super::protocol::Op::Hello`]).
+    Target,
 }
 
 impl Field {
@@ -323,6 +326,7 @@ impl Field {
             Field::PresetBooleans => PRESET_BOOLEANS,
             Field::Current => CURRENT,
             Field::Follow => FOLLOW,
+            Field::Target => TARGET,
         }
     }
 }

@@ -1,9 +1,12 @@
-//! The child's side: `qcar __fmu-host --fmu PATH --instance NAME ... --channel FILE --parent
-//! PID` builds the participant, then serves the parent's requests until told to exit (or until
-//! the parent is gone). Whatever the FMU does to this process, the parent lives on.
+//! The child's side: `qcar __fmu-host --channel FILE --parent PID --started-for PATH` serves
+//! the parent's requests until told to exit (or until the parent is gone): it builds each
+//! participant the parent asks for ([`Op::Hello`] with a [`Build`]), then calls them as the
+//! requests say, one at a time. `--started-for` only tells `ps` which FMU it was started for.
+//! Whatever the FMUs do to this process, the parent lives on.
 
 use std::ffi::OsString;
 use std::fs::OpenOptions;
+use std::os::unix::ffi::OsStrExt;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::Ordering;
@@ -11,54 +14,37 @@ use std::time::Duration;
 
 use super::channel::{CAPACITY, Channel, Field, Side};
 use super::os;
-use super::protocol::{COMPLETED, DISCARDED, Hello, Op, Status, TERMINATED, WireError};
+use super::protocol::{Build, COMPLETED, DISCARDED, Hello, Op, Status, TERMINATED, WireError};
 use crate::importer::{Fmu, InstanceOptions};
 use crate::participant::{Participant, ParticipantError, Snapshot, StepOutcome};
 
-/// The hidden subcommand the parent starts its children with.
+/// The hidden subcommand the parent starts its hosts with.
 pub const SUBCOMMAND: &str = "__fmu-host";
 
-/// How often an idle child looks whether its parent is still there.
+/// How often an idle host looks whether its parent is still there.
 const SLICE: Duration = Duration::from_millis(200);
 
-/// What the child was asked to build and where to talk.
+/// Where to talk, and to whom.
 #[derive(Debug, Default)]
 struct HostArgs {
     channel: Option<PathBuf>,
     parent: Option<u32>,
-    fmu: Option<PathBuf>,
-    instance: Option<String>,
-    logging_on: bool,
-    tolerance: Option<f64>,
-    strict: bool,
 }
 
-/// The arguments that make `qcar __fmu-host` build an FMI 2 instance (the channel and parent
-/// are added by the proxy).
-pub fn fmu_args(
+/// What the host is asked to build for an FMI 2 instance of the unpacked FMU at `root`.
+pub fn build_request(
     root: &std::path::Path,
     instance: &str,
     options: &InstanceOptions,
     strict: bool,
-) -> Vec<OsString> {
-    let mut args: Vec<OsString> = vec![
-        SUBCOMMAND.into(),
-        "--fmu".into(),
-        root.into(),
-        "--instance".into(),
-        instance.into(),
-    ];
-    if options.logging_on {
-        args.push("--logging-on".into());
+) -> Build {
+    Build {
+        root: root.as_os_str().as_bytes().to_vec(),
+        instance: instance.to_owned(),
+        logging_on: options.logging_on,
+        tolerance: options.tolerance,
+        strict,
     }
-    if let Some(tolerance) = options.tolerance {
-        args.push("--tolerance".into());
-        args.push(tolerance.to_string().into());
-    }
-    if strict {
-        args.push("--strict".into());
-    }
-    args
 }
 
 /// Runs the host with the arguments after the subcommand. Exits 0 when told to, 1 when it could
@@ -87,20 +73,10 @@ fn run(args: impl Iterator<Item = OsString>) -> Result<(), String> {
     let channel = Channel::open(&file, Side::Child).map_err(|e| e.to_string())?;
     drop(file);
     let alive = || std::os::unix::process::parent_id() == parent;
-    if !channel.receive(None, SLICE, alive) {
-        return Err("the parent is gone".to_owned());
-    }
-    let mut participant = match build(&args) {
-        Ok(participant) => participant,
-        Err(message) => {
-            refuse(&channel, &message);
-            return Err(message);
-        }
-    };
-    hello(&channel, participant.as_ref());
-    serve(&channel, participant.as_mut(), alive);
-    drop(participant);
-    // The participant is freed: now the parent may go on.
+    let mut hosted = Vec::new();
+    serve(&channel, &mut hosted, alive);
+    drop(hosted);
+    // Every participant is freed: now the parent may go on.
     channel.set(Field::Status, Status::Ok as u32);
     channel.send();
     Ok(())
@@ -113,12 +89,10 @@ fn parse(mut args: impl Iterator<Item = OsString>) -> Result<HostArgs, String> {
         let mut value = || args.next().ok_or(format!("{flag} needs a value"));
         match flag.as_str() {
             "--channel" => parsed.channel = Some(value()?.into()),
-            "--fmu" => parsed.fmu = Some(value()?.into()),
-            "--instance" => parsed.instance = Some(value()?.to_string_lossy().into_owned()),
             "--parent" => parsed.parent = Some(number(&value()?)?),
-            "--tolerance" => parsed.tolerance = Some(number(&value()?)?),
-            "--logging-on" => parsed.logging_on = true,
-            "--strict" => parsed.strict = true,
+            "--started-for" => {
+                value()?;
+            }
             other => return Err(format!("unknown argument {other}")),
         }
     }
@@ -133,30 +107,43 @@ fn number<T: std::str::FromStr>(text: &OsString) -> Result<T, String> {
 
 /// The participant the parent asked for: an FMI 2 instance of the (unpacked) FMU. The parent
 /// validated it and showed its warnings already.
-fn build(args: &HostArgs) -> Result<Box<dyn Participant>, String> {
-    let path = args.fmu.as_ref().ok_or("--fmu is missing")?;
-    let instance = args.instance.as_deref().ok_or("--instance is missing")?;
+fn build(request: &Build) -> Result<Box<dyn Participant>, String> {
+    let path = std::path::Path::new(std::ffi::OsStr::from_bytes(&request.root));
     let fmu = Fmu::open(path)
         .map_err(|e| e.to_string())?
-        .for_run(args.strict);
+        .for_run(request.strict);
     let options = InstanceOptions {
-        logging_on: args.logging_on,
-        tolerance: args.tolerance,
+        logging_on: request.logging_on,
+        tolerance: request.tolerance,
         ..InstanceOptions::default()
     };
     let participant = fmu
-        .instantiate(instance, &options)
+        .instantiate(&request.instance, &options)
         .map_err(|e| e.to_string())?;
     Ok(Box::new(participant))
 }
 
-fn refuse(channel: &Channel, message: &str) {
-    let _ = channel.write_bytes(message.as_bytes());
-    channel.set(Field::Status, Status::Refused as u32);
-    channel.send();
+/// Builds the participant a Hello asks for as number `target` and describes it.
+fn welcome(
+    channel: &Channel,
+    hosted: &mut Vec<Option<Box<dyn Participant>>>,
+    target: usize,
+) -> Result<Status, Refusal> {
+    if target != hosted.len() {
+        return Err(Refusal(format!(
+            "participant {target} asked for where {} was next",
+            hosted.len()
+        )));
+    }
+    let request: Build = postcard::from_bytes(&channel.read_bytes())
+        .map_err(|e| Refusal(format!("unreadable build request: {e}")))?;
+    let participant = build(&request).map_err(Refusal)?;
+    describe(channel, participant.as_ref())?;
+    hosted.push(Some(participant));
+    Ok(Status::Ok)
 }
 
-fn hello(channel: &Channel, participant: &dyn Participant) {
+fn describe(channel: &Channel, participant: &dyn Participant) -> Result<(), Refusal> {
     let ports = participant.ports().to_vec();
     let enumerations = (0..ports.len())
         .filter_map(|i| participant.enumeration(i).map(|items| (i, items.to_vec())))
@@ -168,40 +155,39 @@ fn hello(channel: &Channel, participant: &dyn Participant) {
         can_save_state: participant.can_save_state(),
     };
     match postcard::to_allocvec(&hello) {
-        Ok(bytes) if channel.write_bytes(&bytes).is_ok() => {
-            channel.set(Field::Status, Status::Ok as u32);
-            channel.send();
-        }
-        _ => refuse(
-            channel,
-            "the FMU's description does not fit the shared memory",
-        ),
+        Ok(bytes) if channel.write_bytes(&bytes).is_ok() => Ok(()),
+        _ => Err(Refusal(
+            "the FMU's description does not fit the shared memory".to_owned(),
+        )),
     }
 }
 
 /// Answers requests until [`Op::Exit`] or until the parent is gone.
-fn serve(channel: &Channel, participant: &mut dyn Participant, alive: impl Fn() -> bool) {
+fn serve(
+    channel: &Channel,
+    hosted: &mut Vec<Option<Box<dyn Participant>>>,
+    alive: impl Fn() -> bool,
+) {
     let mut buffers = Buffers::default();
     loop {
         if !channel.receive(None, SLICE, &alive) {
             return;
         }
-
-        if let Some(time) = channel.point() {
-            participant.communication_point(time);
-        }
         let op = Op::from_code(channel.get(Field::Op));
-        if op == Some(Op::Exit) {
-            return;
-        }
+        let target = channel.get(Field::Target) as usize;
         let result = match op {
-            Some(op) => match carried_sets(channel, participant, &mut buffers) {
-                Ok(None) => {
-                    channel.set(Field::Current, op as u32);
-                    answer(channel, participant, op, &mut buffers)
+            Some(Op::Exit) => return,
+            Some(Op::Hello) => welcome(channel, hosted, target),
+            Some(Op::Free) => {
+                // Dropping frees the FMU instance: a crash there is FreeInstance's.
+                if let Some(slot) = hosted.get_mut(target) {
+                    *slot = None;
                 }
-                Ok(Some(error)) => failed(channel, &error),
-                Err(refusal) => Err(refusal),
+                Ok(Status::Ok)
+            }
+            Some(op) => match hosted.get_mut(target).and_then(Option::as_mut) {
+                Some(participant) => request(channel, participant.as_mut(), op, &mut buffers),
+                None => Err(Refusal(format!("no participant {target} here"))),
             },
             None => Err(Refusal("unknown operation".to_owned())),
         };
@@ -213,6 +199,26 @@ fn serve(channel: &Channel, participant: &mut dyn Participant, alive: impl Fn() 
             }
         }
         channel.send();
+    }
+}
+
+/// One request for a participant: the communication point and the sets it carries, then the
+/// call itself.
+fn request(
+    channel: &Channel,
+    participant: &mut dyn Participant,
+    op: Op,
+    buffers: &mut Buffers,
+) -> Result<Status, Refusal> {
+    if let Some(time) = channel.point() {
+        participant.communication_point(time);
+    }
+    match carried_sets(channel, participant, buffers)? {
+        None => {
+            channel.set(Field::Current, op as u32);
+            answer(channel, participant, op, buffers)
+        }
+        Some(error) => failed(channel, &error),
     }
 }
 
@@ -414,7 +420,7 @@ fn answer(
         }),
         Op::RestoreState => participant.restore_state(&Snapshot(channel.read_bytes())),
         Op::CommunicationPoint => Ok(()),
-        Op::Hello | Op::Exit => return Err(Refusal("out of order".to_owned())),
+        Op::Hello | Op::Free | Op::Exit => return Err(Refusal("out of order".to_owned())),
     };
     match result {
         Ok(()) => Ok(Status::Ok),

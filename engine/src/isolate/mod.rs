@@ -3,9 +3,11 @@
 //! down with it (issue 20).
 //!
 //! The child is `qcar` itself, started with the hidden subcommand [`host::SUBCOMMAND`]; it
-//! builds the real participant and serves requests through a shared-memory [`channel`] whose
+//! builds the real participants and serves requests through a shared-memory [`channel`] whose
 //! fixed layout carries op codes, value references, values, time and step without any
-//! serialization. The parent holds an [`Isolated`] participant that implements
+//! serialization. The isolated participants of one run share one host process (a crash ends
+//! the run anyway; two processes hand over faster than three, `process`), and the outputs read
+//! right after a step come back with the step (`read_ahead`). The parent holds an [`Isolated`] participant that implements
 //! [`Participant`](crate::participant::Participant) unchanged, so every algorithm, observer and
 //! sweep works with it. When the child dies (or a call takes longer than `call_timeout`, and
 //! the child is killed), the call returns
@@ -31,9 +33,13 @@ pub mod host;
 mod os;
 #[cfg(target_os = "linux")]
 mod patience;
+#[cfg(target_os = "linux")]
+mod process;
 pub mod protocol;
 #[cfg(target_os = "linux")]
 pub mod proxy;
+#[cfg(target_os = "linux")]
+mod read_ahead;
 
 use std::time::Duration;
 

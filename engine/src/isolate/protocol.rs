@@ -12,7 +12,7 @@ use crate::participant::{EnumerationItem, ParticipantError, Port, PortType};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
 pub enum Op {
-    /// Build the participant and describe it (the first request, made before the child starts).
+    /// Build a participant ([`Build`] in the byte area) and describe it.
     Hello = 1,
     Initialize,
     SetReal,
@@ -28,12 +28,14 @@ pub enum Op {
     Terminate,
     SaveState,
     RestoreState,
-    /// Drop the participant (freeing the FMU instance) and exit.
+    /// Drop the participant (freeing the FMU instance); the host serves the others.
+    Free,
+    /// Drop every participant and exit.
     Exit,
 }
 
 impl Op {
-    const ALL: [Op; 16] = [
+    const ALL: [Op; 17] = [
         Op::Hello,
         Op::Initialize,
         Op::SetReal,
@@ -49,6 +51,7 @@ impl Op {
         Op::Terminate,
         Op::SaveState,
         Op::RestoreState,
+        Op::Free,
         Op::Exit,
     ];
 
@@ -75,7 +78,7 @@ impl Op {
             Op::Terminate => "Terminate",
             Op::SaveState => "GetFMUstate",
             Op::RestoreState => "SetFMUstate",
-            Op::Exit => "FreeInstance",
+            Op::Free | Op::Exit => "FreeInstance",
         };
         format!("{prefix}{name}")
     }
@@ -96,6 +99,19 @@ pub enum Status {
 pub const COMPLETED: u32 = 0;
 pub const DISCARDED: u32 = 1;
 pub const TERMINATED: u32 = 2;
+
+/// What [`Op::Hello`] asks the host to build: an FMI 2 instance of an unpacked FMU, with the
+/// options of the run (the parent validated the FMU and showed its warnings already).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Build {
+    /// The unpacked FMU's folder, as the bytes of its path (paths need not be UTF-8).
+    pub root: Vec<u8>,
+    pub instance: String,
+    pub logging_on: bool,
+    pub tolerance: Option<f64>,
+    /// Refuse every rule the model description breaks (`--strict`).
+    pub strict: bool,
+}
 
 /// The answer to [`Op::Hello`]: everything `Participant` tells without a call.
 #[derive(Debug, Clone, Serialize, Deserialize)]

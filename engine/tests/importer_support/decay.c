@@ -11,7 +11,9 @@
  * an optional one. The faults an isolated FMU must survive, in steps starting at t >= 0.5 s:
  * -DCRASH_NULL dereferences NULL, -DCRASH_ABORT calls abort(), -DCRASH_HANG loops forever;
  * -DCRASH_GET dereferences NULL in fmi2GetReal once the model's time is past 0.5 s (after the
- * step from 0.5 s), where an isolated FMU's outputs are read with its step.
+ * step from 0.5 s), where an isolated FMU's outputs are read with its step;
+ * -DCRASH_NULL_IF_K_ABOVE=K dereferences NULL in steps from 0.5 s only when k > K (a study in
+ * which some runs crash).
  */
 #include <math.h>
 #include <stdio.h>
@@ -300,6 +302,11 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     State *s = &m->s;
 #if defined(CRASH_NULL)
     if (t >= 0.5) {
+        volatile double *nowhere = NULL;
+        s->x = *nowhere;
+    }
+#elif defined(CRASH_NULL_IF_K_ABOVE)
+    if (t >= 0.5 && s->k > CRASH_NULL_IF_K_ABOVE) {
         volatile double *nowhere = NULL;
         s->x = *nowhere;
     }
