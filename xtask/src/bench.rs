@@ -106,7 +106,7 @@ impl Sizes {
                 python: 50.0,
                 dcp_srt: 60.0,
                 dcp_nrt: 10.0,
-                isolate: 10.0,
+                isolate: 50.0,
             }
         }
     }
@@ -239,10 +239,11 @@ impl Bench {
     }
 
     /// Issue 20: skyhook_step with both FMUs isolated (`qcar run --isolate`) against the same
-    /// run in process, interleaved. The rate is steps per CPU second of the whole process tree
-    /// (the FMUs' child processes are waited for by qcar, so their CPU time is in it), minus a
-    /// one-step run of the same command (unpacking, loading, starting the children); wall time
-    /// beside it, since isolation spends it in hand-overs between processes.
+    /// run in process, interleaved. By CPU: steps per CPU second of the whole process tree
+    /// (the FMUs' host process is waited for by qcar, so its CPU time is in it), minus a
+    /// one-step run of the same command (unpacking, loading, starting the host); by wall time:
+    /// the run's own clock. Both count: a side that spins while the other works costs CPU time
+    /// but saves wall time.
     fn isolate(&self) -> Result<Vec<Row>> {
         let span = self.sizes.isolate;
         let quiet = scenarios::experiment(&self.scratch, &self.binaries, span, false)?;
@@ -266,13 +267,18 @@ impl Bench {
             Ok(steps(span) / (r - b).max(1e-9))
         };
         let (inside, outside) = (rate(0, 1, |s| s.cpu)?, rate(2, 3, |s| s.cpu)?);
-        let (inside_wall, outside_wall) = (rate(0, 1, |s| s.wall)?, rate(2, 3, |s| s.wall)?);
+        // By the run's own clock, which starts after the children are up: no one-step run to
+        // subtract.
+        let wall = |run: usize| -> Result<f64> {
+            Ok(steps(span) / median(&samples[run], Sample::run_wall)?.max(1e-9))
+        };
+        let (inside_wall, outside_wall) = (wall(1)?, wall(3)?);
         let thousands = |r: f64| format!("{:.1} k steps/s", r / 1e3);
         Ok(vec![
             Row {
                 item: "20",
                 figure: format!(
-                    "`qcar run --isolate` skyhook, {span} s, both FMUs in child processes (CPU time of qcar and its children)"
+                    "`qcar run --isolate` skyhook, {span} s, both FMUs in one host process (CPU time of qcar and its host)"
                 ),
                 measured: thousands(outside),
                 comparison: format!("in process: {}", thousands(inside)),
@@ -282,17 +288,14 @@ impl Bench {
             },
             Row {
                 item: "20",
-                figure: format!("`qcar run --isolate` skyhook, {span} s, by wall time"),
+                figure: format!(
+                    "`qcar run --isolate` skyhook, {span} s, by wall time (the run's own clock)"
+                ),
                 measured: thousands(outside_wall),
-                // GNU time's wall clock has 10 ms steps: an in-process run shorter than a few
-                // of them has no wall rate worth printing.
-                comparison: match steps(span) / inside_wall > 0.05 {
-                    true => format!("in process: {}", thousands(inside_wall)),
-                    false => "in process: under GNU time's 0.01 s resolution".to_owned(),
-                },
-                ratio: String::new(),
-                target: String::new(),
-                verdict: Verdict::Info,
+                comparison: format!("in process: {}", thousands(inside_wall)),
+                ratio: format!("{:.1}x the time per step", inside_wall / outside_wall),
+                target: "<= 3x".into(),
+                verdict: Verdict::of(inside_wall / outside_wall <= 3.0),
             },
         ])
     }
@@ -662,7 +665,7 @@ interleaved repetitions and prints each against its comparison.
   --only PART,...  only these parts: coupled (items 1-2), alone (3), sweeps (4), memory (5),
                    plant (6), dcp (issue 15: SRT at 1 kHz over loopback, once, not repeated),
                    sweep (issue 18: the qcar sweep command on 1 and 2 threads),
-                   isolate (issue 20: both FMUs in child processes against in-process)";
+                   isolate (issue 20: both FMUs in one host process against in-process)";
 
 /// `cargo xtask bench ARGS`: parses the arguments, runs, prints; fails if a target is missed
 /// only in the sense of saying so (the exit status stays 0: a missed target is a finding).

@@ -50,15 +50,26 @@ impl Sample {
     /// s CPU time` in its summary on standard error), s: without the unpacking and loading,
     /// whose file writes make the process's own CPU time vary from run to run.
     pub fn run_cpu(&self) -> Result<f64> {
-        const MARK: &str = " s CPU time";
+        self.summary_seconds(" s CPU time")
+    }
+
+    /// The wall time `qcar run` or `qcar simulate` reports for the run itself (`... in 0.023 s
+    /// wall time`), s: the steps alone, without unpacking, loading or starting child processes,
+    /// and measured by the run's own clock (GNU time's has 10 ms steps).
+    pub fn run_wall(&self) -> Result<f64> {
+        self.summary_seconds(" s wall time")
+    }
+
+    /// The number before `mark` in the last summary on standard error, s.
+    fn summary_seconds(&self, mark: &str) -> Result<f64> {
         let end = self
             .stderr
-            .rfind(MARK)
-            .with_context(|| format!("no CPU time in the summary:\n{}", self.stderr))?;
+            .rfind(mark)
+            .with_context(|| format!("no{mark} in the summary:\n{}", self.stderr))?;
         let start = self.stderr[..end].rfind(' ').map_or(0, |i| i + 1);
         let text = &self.stderr[start..end];
         text.parse()
-            .with_context(|| format!("cannot read the CPU time {text:?} in:\n{}", self.stderr))
+            .with_context(|| format!("cannot read {text:?} s in:\n{}", self.stderr))
     }
 
     /// A value the program printed.
@@ -179,7 +190,7 @@ mod tests {
     }
 
     #[test]
-    fn the_run_cpu_time_is_read_from_the_summary() {
+    fn the_run_cpu_and_wall_times_are_read_from_the_summary() {
         let sample = Sample {
             stderr: "progress\nsimulated 50 s to t = 50 s in 0.023 s wall time and 0.022923 s \
                      CPU time; results in x.csv\n"
@@ -187,7 +198,9 @@ mod tests {
             ..Sample::default()
         };
         assert_eq!(sample.run_cpu().unwrap(), 0.022923);
+        assert_eq!(sample.run_wall().unwrap(), 0.023);
         assert!(Sample::default().run_cpu().is_err());
+        assert!(Sample::default().run_wall().is_err());
     }
 
     #[test]
