@@ -149,8 +149,10 @@ impl Experiment {
     }
 
     /// Builds the system: each participant from its spec (FMUs from `env`), then start values
-    /// are set and connections, steps and recorded variables checked against the ports.
+    /// are set and connections, steps and recorded variables checked against the ports. The
+    /// system's isolated FMUs share a host process of their own ([`crate::isolate`]).
     pub fn assemble(&self, env: &Environment) -> Result<Assembled, ExperimentError> {
+        crate::isolate::new_run();
         let mut system = System::new();
         let mut multiples = Vec::new();
         for entry in &self.participants {

@@ -85,6 +85,14 @@ impl Isolation {
     }
 }
 
+/// Starts a new run on this thread: the isolated participants built from now on get a host
+/// process of their own instead of joining the one the last run's participants live in (those
+/// of one run share one; see `process`).
+pub fn new_run() {
+    #[cfg(target_os = "linux")]
+    process::HostProcess::forget_current();
+}
+
 /// The program that hosts isolated participants: this one.
 pub fn host_program() -> Result<std::path::PathBuf, String> {
     std::env::current_exe()

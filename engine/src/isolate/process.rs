@@ -5,8 +5,8 @@
 //! figures: BENCHMARKS.md). Nothing is lost by sharing: a run stops at its first error, and the
 //! call in flight when the host dies names the FMU, the call and the time, as before. Runs
 //! never share a host (a sweep's rows stay independent): the participants a thread builds share
-//! the host it built last while that host lives, and a run drops its participants before the
-//! thread builds the next one's.
+//! the host it started last, while that host lives and until a new run begins
+//! ([`super::new_run`], called by every experiment's assembly).
 
 use std::cell::RefCell;
 use std::ffi::OsString;
@@ -75,6 +75,11 @@ impl HostProcess {
         let host = Rc::new(RefCell::new(Self::start(program, started_for)?));
         CURRENT.with(|c| *c.borrow_mut() = Rc::downgrade(&host));
         Ok(host)
+    }
+
+    /// Makes the next [`HostProcess::for_this_run`] on this thread start a new host.
+    pub fn forget_current() {
+        CURRENT.with(|c| *c.borrow_mut() = Weak::new());
     }
 
     fn start(program: &Path, started_for: &Path) -> Result<Self, String> {
