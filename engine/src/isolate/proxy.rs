@@ -70,7 +70,7 @@ impl std::fmt::Debug for Isolated {
         f.debug_struct("Isolated")
             .field("name", &self.me.name)
             .field("fmu", &self.me.fmu)
-            .field("pid", &self.host.borrow().pid())
+            .field("pid", &self.host.try_borrow().map(|h| h.pid()).ok())
             .finish_non_exhaustive()
     }
 }
