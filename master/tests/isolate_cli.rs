@@ -4,7 +4,8 @@
 //! step, equal to the bytes of a well-behaved build of the same model; no child process is left
 //! behind, also when qcar is killed or interrupted; an isolated well-behaved FMU writes the
 //! bytes the in-process one does (the decay model, and the quarter car with its controller);
-//! and in a sweep, a run whose FMU crashes is a failed row while the study goes on.
+//! in a sweep, a run whose FMU crashes is a failed row while the study goes on; and the
+//! isolated FMUs of a run share one host process.
 
 // Helpers of a test file fail loudly, like the tests themselves.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -424,4 +425,54 @@ fn runs(study: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
                 .collect()
         })
         .collect()
+}
+
+/// The hosts `qcar` process `parent` started (`__fmu-host ... --parent PID`).
+fn hosts_of(parent: u32) -> Vec<String> {
+    let flag = format!("--parent {parent} ");
+    processes_naming("__fmu-host")
+        .into_iter()
+        .filter(|line| line.contains(&flag))
+        .collect()
+}
+
+/// The isolated FMUs of one run share one host process: two decay models, one of which hangs
+/// in its step from t = 0.5 s, are both served by the single host qcar started, and killing
+/// qcar leaves none behind.
+#[test]
+fn the_isolated_fmus_of_a_run_share_one_host() {
+    let dir = scratch("isolate-shared");
+    let good = decay_folder(&dir, "good", &[]);
+    let hang = decay_folder(&dir, "hang", &["-DCRASH_HANG"]);
+    let experiment = dir.join("two.toml");
+    let fmu = |name: &str, folder: &Path| {
+        format!(
+            "[fmus.{name}]\npath = '{}'\nisolate = true\ncall_timeout = 100\n\n",
+            folder.display()
+        )
+    };
+    let text = format!(
+        "stop_time = 1.0\nstep = 0.01\nconnections = []\n\n{}{}",
+        fmu("a", &good),
+        fmu("b", &hang)
+    );
+    fs::write(&experiment, text).unwrap();
+    let mut run = Command::new(env!("CARGO_BIN_EXE_qcar"))
+        .args(["run", experiment.to_str().unwrap(), "--output-file"])
+        .arg(dir.join("two.csv"))
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait (bounded) until the run hangs in b's step, both FMUs built by then.
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while hosts_of(run.id()).is_empty() {
+        assert!(Instant::now() < deadline, "no host started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let hosts = hosts_of(run.id());
+    run.kill().unwrap();
+    run.wait().unwrap();
+    assert_eq!(hosts.len(), 1, "one host for the run's two FMUs: {hosts:?}");
+    assert_no_child(dir.to_str().unwrap());
 }
