@@ -284,19 +284,8 @@ fn fmus() -> &'static (PathBuf, PathBuf) {
 #[test]
 fn the_quarter_car_with_its_controller_isolated_writes_the_same_bytes() {
     let dir = scratch("isolate-skyhook");
-    let (plant, controller) = fmus();
-    let template = fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../experiments/skyhook_step.toml"
-    ))
-    .unwrap();
     let text_of = |isolate: bool| {
-        let paths = template
-            .replace("../target/fmu/QuarterCar.fmu", plant.to_str().unwrap())
-            .replace(
-                "../target/fmu/SuspensionController.fmu",
-                controller.to_str().unwrap(),
-            );
+        let paths = skyhook_experiment(50.0, "");
         // The participant's own key, as a user writes it (not --isolate).
         match isolate {
             true => paths
