@@ -1195,7 +1195,7 @@ mod tests {
     //! The C functions driven as an importer would, on a model whose exact solution is known.
 
     use super::*;
-    use crate::model::{Capabilities, DefaultExperiment, ModelInfo, ModelResult};
+    use crate::model::{ModelInfo, ModelResult};
     use crate::variables::{Access, Kind, Real, Variable, table};
     use serde::{Deserialize, Serialize};
 
@@ -1241,27 +1241,7 @@ mod tests {
     }
 
     impl Model for Decay {
-        const INFO: ModelInfo = ModelInfo {
-            model_name: "Decay",
-            model_identifier: "Decay",
-            description: "first-order decay",
-            author: "",
-            version: "1",
-            copyright: "",
-            license: "",
-            capabilities: Capabilities {
-                can_handle_variable_communication_step_size: true,
-                can_interpolate_inputs: false,
-                max_output_derivative_order: 0,
-                provides_directional_derivative: false,
-            },
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: 1.0,
-                step_size: 0.1,
-                tolerance: None,
-            },
-        };
+        const INFO: ModelInfo = crate::test_decay::DECAY_INFO;
         const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
 
         fn after_set(&mut self) -> ModelResult<()> {

@@ -27,6 +27,8 @@ pub mod model;
 pub mod resource;
 pub mod snapshot;
 pub mod state_machine;
+#[cfg(test)]
+mod test_decay;
 #[cfg(feature = "testkit")]
 pub mod testkit;
 pub mod units;

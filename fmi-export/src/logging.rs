@@ -107,16 +107,12 @@ unsafe impl Send for Log {}
 impl Log {
     /// Copies what it needs from the callbacks: the caller may free its struct afterwards.
     pub fn new(callbacks: &fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
-        let log = Log {
-            logger: callbacks.logger.map(Logger::Fmi2),
-            environment: callbacks.componentEnvironment,
-            instance_name: c_string(instance_name),
-            enabled: Cell::new(0),
-            kept: RefCell::default(),
-            emitted: Cell::new(0),
-        };
-        log.set_all(logging_on);
-        log
+        Self::with_logger(
+            callbacks.logger.map(Logger::Fmi2),
+            callbacks.componentEnvironment,
+            instance_name,
+            logging_on,
+        )
     }
 
     /// The log of an FMI 3 instance: `logMessage` and `instanceEnvironment` of
@@ -127,8 +123,23 @@ impl Log {
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
+        Self::with_logger(
+            logger.map(Logger::Fmi3),
+            environment,
+            instance_name,
+            logging_on,
+        )
+    }
+
+    /// The log of either version's instance (the environment pointers are the same `void *`).
+    fn with_logger(
+        logger: Option<Logger>,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         let log = Log {
-            logger: logger.map(Logger::Fmi3),
+            logger,
             environment,
             instance_name: c_string(instance_name),
             enabled: Cell::new(0),

@@ -4,7 +4,7 @@
 use super::exports::*;
 use super::references;
 use crate::logging::Log;
-use crate::model::{Capabilities, DefaultExperiment, Model, ModelInfo, ModelResult};
+use crate::model::{Model, ModelInfo, ModelResult};
 use crate::state_machine::Call;
 use crate::variables::{
     Access, Boolean, Enumeration, EnumerationItem, EnumerationType, Kind, Real, Text, Variable,
@@ -93,27 +93,7 @@ const VARIABLES: [V; 6] = table(&[&[
 ]]);
 
 impl Model for Decay {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Decay",
-        model_identifier: "Decay",
-        description: "first-order decay",
-        author: "",
-        version: "1",
-        copyright: "",
-        license: "",
-        capabilities: Capabilities {
-            can_handle_variable_communication_step_size: true,
-            can_interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            provides_directional_derivative: false,
-        },
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.1,
-            tolerance: None,
-        },
-    };
+    const INFO: ModelInfo = crate::test_decay::DECAY_INFO;
     const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
 
     fn initialize(&mut self, _start: f64, _log: &Log) -> ModelResult<()> {
